@@ -85,6 +85,7 @@ struct RunConfig {
 struct Sample {
   double t = 0;
   Vector2 reference = Vector2::Zero();          ///< r_d
+  Vector2 measurement = Vector2::Zero();        ///< y given to the controller (from the encoders)
   Vector3 sphere = Vector3::Zero();             ///< r (true)
   ampc::Vector<4> q = ampc::Vector<4>::Zero();  ///< x_c, y_c, α, β (true)
   Vector2 u = Vector2::Zero();                  ///< set-points
@@ -163,7 +164,7 @@ template <int Dof, OuterLoopController Controller>
     if (!decision.solved) ++summary.unsolved_cycles;
     if (config.record) {
       result.samples.push_back(
-          Sample{t, r_d, sphere, q, decision.u, e_r, decision, elapsed.count() * 1e6});
+          Sample{t, r_d, y, sphere, q, decision.u, e_r, decision, elapsed.count() * 1e6});
     }
     ++summary.samples;
 

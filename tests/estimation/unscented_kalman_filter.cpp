@@ -24,17 +24,17 @@ auto linear_measurement(const ampc::DiscreteStateSpace<4, 2, 2, Scalar>& sys) {
 }
 
 // Concept checks: the right sizes and scalar, a const call, (x, u) arguments.
-auto generic = [](const auto& x, const auto&) { return x; };
-auto wrong_size = [](const ampc::Vector<4>& x, const ampc::Vector<2>&) {
+[[maybe_unused]] auto generic = [](const auto& x, const auto&) { return x; };
+[[maybe_unused]] auto wrong_size = [](const ampc::Vector<4>& x, const ampc::Vector<2>&) {
   return ampc::Vector<3>(x.head<3>());
 };
-auto wrong_scalar = [](const ampc::Vector<4>& x, const ampc::Vector<2>&) {
+[[maybe_unused]] auto wrong_scalar = [](const ampc::Vector<4>& x, const ampc::Vector<2>&) {
   return ampc::Vector<4, float>(x.cast<float>());
 };
-auto matrix_valued = [](const ampc::Vector<4>& x, const ampc::Vector<2>&) {
+[[maybe_unused]] auto matrix_valued = [](const ampc::Vector<4>& x, const ampc::Vector<2>&) {
   return ampc::Matrix<4, 4>(x.asDiagonal());
 };
-auto one_argument = [](const ampc::Vector<4>& x) { return x; };
+[[maybe_unused]] auto one_argument = [](const ampc::Vector<4>& x) { return x; };
 struct NonConstCall {
   ampc::Vector<4> operator()(const ampc::Vector<4>& x, const ampc::Vector<2>&) { return x; }
 };

@@ -16,6 +16,9 @@ template <typename Scalar = double>
 struct Spread {
   Scalar relative{};
 };
+/// `Spread{1.0}` deduces Spread<double> (explicit: clang < 17 has no aggregate deduction).
+template <typename Scalar>
+Spread(Scalar) -> Spread<Scalar>;
 
 /// Triangular fuzzy number \f$\tilde p = \langle l, p, r\rangle\f$ with the membership function
 /// \f[ \mu(x) = \begin{cases} (x - l)/(p - l), & l < x \le p, \\ (r - x)/(r - p), & p < x < r,
