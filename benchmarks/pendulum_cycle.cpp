@@ -6,9 +6,12 @@
 // offset, reference at rest), 1 = replay of the measurements and references recorded from the
 // demo's `pulse` run of that controller, 2 = the same for `added-mass` (active limits, moving θ̂).
 // Each iteration replays the 1,000 cycles on a freshly configured controller; every cycle is
-// timed on its own and the counters give the median, p99 and max over all timed cycles and
-// 10 ms / max. BM_ClosedLoop10s: one 10 s run (1,000 MPC cycles, 10,000 inner-loop ticks, the
-// ODE integration) per scenario and controller; BM_DemoAll: the whole 3 × 3 demo.
+// timed on its own (wall clock). Counters: median, p99 and max over all timed cycles (the max
+// includes the preemptions of a shared machine), the worst cycle after filtering those out
+// (per cycle the fastest of the 20 replays, then the slowest cycle) and 10 ms over it.
+// BM_ClosedLoop10s: one 10 s run (1,000 MPC cycles, 10,000 inner-loop ticks, the ODE integration)
+// per scenario and controller; BM_DemoAll: the whole 3 × 3 demo; BM_MpcCycleScalar: the mpc cycle
+// in float against double.
 #include <pendulum/controllers.hpp>
 
 #include <benchmark/benchmark.h>
@@ -61,8 +64,9 @@ void replay(benchmark::State& state, ControllerKind kind) {
   }
   const pendulum::ControllerSettings settings;
   const std::vector<CycleInput> inputs = recorded_inputs(kind, static_cast<int>(state.range(0)));
-  std::vector<double> cycle_us;
-  cycle_us.reserve(inputs.size() * 64);
+  const std::size_t cycles = inputs.size();
+  std::vector<double> cycle_us;  // replay-major: cycle k of replay r at r · cycles + k
+  cycle_us.reserve(cycles * 64);
   int unsolved = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -80,6 +84,16 @@ void replay(benchmark::State& state, ControllerKind kind) {
     }
     benchmark::DoNotOptimize(decision.u);
   }
+  // Every replay does the same work, so the fastest of the replays of cycle k is cycle k's cost
+  // without the preemptions a shared machine adds at random; the worst such cycle is the
+  // controller's worst case over the sequence.
+  const std::size_t replays = cycle_us.size() / cycles;
+  double worst_cycle_us = 0;
+  for (std::size_t k = 0; k < cycles; ++k) {
+    double fastest = cycle_us[k];
+    for (std::size_t r = 1; r < replays; ++r) fastest = std::min(fastest, cycle_us[r * cycles + k]);
+    worst_cycle_us = std::max(worst_cycle_us, fastest);
+  }
   std::sort(cycle_us.begin(), cycle_us.end());
   const auto at = [&](double q) {
     return cycle_us[static_cast<std::size_t>(q * static_cast<double>(cycle_us.size() - 1))];
@@ -87,7 +101,8 @@ void replay(benchmark::State& state, ControllerKind kind) {
   state.counters["median_us"] = at(0.5);
   state.counters["p99_us"] = at(0.99);
   state.counters["max_us"] = cycle_us.back();
-  state.counters["margin_10ms_over_max"] = 1e4 / cycle_us.back();
+  state.counters["worst_cycle_us"] = worst_cycle_us;
+  state.counters["margin_10ms_over_worst"] = 1e4 / worst_cycle_us;
   state.counters["unsolved"] = unsolved;
 }
 
@@ -99,6 +114,54 @@ void BM_FullCycleAdaptive(benchmark::State& state) {
 }
 void BM_FullCycleDr(benchmark::State& state) {
   replay<pendulum::DisturbanceRejectionController>(state, ControllerKind::DisturbanceRejection);
+}
+
+// float against double for the mpc cycle (KalmanFilter + LinearMpc at the pendulum sizes,
+// the same tuning), replaying the pulse measurements.
+template <typename Scalar>
+void BM_MpcCycleScalar(benchmark::State& state) {
+  const auto model = pendulum::make_prediction_model(pendulum::Parameters{});
+  const auto& sys = model.system.discrete;
+  ampc::DiscreteStateSpace<4, 2, 2, Scalar> cast;
+  cast.A = sys.A.template cast<Scalar>();
+  cast.B = sys.B.template cast<Scalar>();
+  cast.C = sys.C.template cast<Scalar>();
+  cast.D = sys.D.template cast<Scalar>();
+  const pendulum::MpcTuning t = pendulum::paper_tuning();
+  ampc::MpcTuning<2, 2, Scalar> tuning;
+  tuning.Q = t.Q.cast<Scalar>();
+  tuning.R = t.R.cast<Scalar>();
+  tuning.input_limits.u_min = t.input_limits.u_min.cast<Scalar>();
+  tuning.input_limits.u_max = t.input_limits.u_max.cast<Scalar>();
+  tuning.input_limits.du_min = t.input_limits.du_min.cast<Scalar>();
+  tuning.input_limits.du_max = t.input_limits.du_max.cast<Scalar>();
+  const pendulum::EstimatorTuning e;
+  const ampc::Matrix<4, 4, Scalar> q =
+      ampc::Vector<4, Scalar>(Scalar(e.position_variance), Scalar(e.position_variance),
+                              Scalar(e.rate_variance), Scalar(e.rate_variance))
+          .asDiagonal();
+  const ampc::Matrix<2, 2, Scalar> r =
+      Scalar(e.measurement_variance) * ampc::Matrix<2, 2, Scalar>::Identity();
+  const std::vector<CycleInput> inputs = recorded_inputs(ControllerKind::Mpc, 1);
+  using Mpc =
+      ampc::LinearMpc<4, 2, 2, pendulum::prediction_horizon, pendulum::control_horizon, Scalar>;
+  const auto mpc = std::make_unique<Mpc>();
+  ampc::KalmanFilter<4, 2, 2, Scalar> filter;
+  if (mpc->configure(cast, tuning) != ampc::MpcStatus::Success ||
+      !ampc::succeeded(filter.configure(cast, q, r)) ||
+      !ampc::succeeded(filter.reset(ampc::Vector<4, Scalar>::Zero(), Scalar(10) * q))) {
+    state.SkipWithError("setup failed");
+    return;
+  }
+  ampc::Vector<2, Scalar> u_prev = ampc::Vector<2, Scalar>::Zero();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const CycleInput& in = inputs[k++ % inputs.size()];
+    static_cast<void>(filter.step(in.y.cast<Scalar>(), u_prev));
+    const auto& answer = mpc->step(filter.state(), in.preview.cast<Scalar>(), u_prev);
+    u_prev = answer.u;
+    benchmark::DoNotOptimize(u_prev);
+  }
 }
 
 void BM_ClosedLoop10s(benchmark::State& state) {
@@ -136,6 +199,8 @@ void inputs(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_FullCycleMpc)->Apply(inputs);
 BENCHMARK(BM_FullCycleDr)->Apply(inputs);
 BENCHMARK(BM_FullCycleAdaptive)->Apply(inputs);
+BENCHMARK(BM_MpcCycleScalar<double>)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_MpcCycleScalar<float>)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_ClosedLoop10s)
     ->ArgsProduct({{0, 1, 2}, {0, 1, 2}})
     ->ArgNames({"scenario", "controller"})
