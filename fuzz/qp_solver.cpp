@@ -125,15 +125,18 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   // evaluating a·x in floating point.
   const double tol = settings.primal_tolerance;
   const double eps = std::numeric_limits<double>::epsilon();
+  // Every entry of a computed x carries an error of order ε‖x‖∞, which a row turns into a
+  // residual of up to ‖a‖₁·ε‖x‖∞ (large when a huge coefficient meets a tiny entry of x).
+  const double x_scale = inf_norm(r.x);
   for (int i = 0; i < Nv; ++i) {
-    const double slack = 2 * eps * std::abs(r.x(i));
+    const double slack = 2 * eps * x_scale;
     require(r.x(i) >= p.lb(i) - tol * (1 + std::abs(p.lb(i))) - slack, "x >= lb");
     require(r.x(i) <= p.ub(i) + tol * (1 + std::abs(p.ub(i))) + slack, "x <= ub");
   }
   const ampc::Vector<Nc> ax = p.A * r.x;
   const ampc::Vector<Nc> ax_abs = p.A.cwiseAbs() * r.x.cwiseAbs();
   for (int i = 0; i < Nc; ++i) {
-    const double slack = 4 * Nv * eps * ax_abs(i);
+    const double slack = 4 * Nv * eps * p.A.row(i).template lpNorm<1>() * x_scale;
     require(ax(i) >= p.lbA(i) - tol * (1 + std::abs(p.lbA(i))) - slack, "A x >= lbA");
     require(ax(i) <= p.ubA(i) + tol * (1 + std::abs(p.ubA(i))) + slack, "A x <= ubA");
   }

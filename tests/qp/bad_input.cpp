@@ -245,3 +245,41 @@ TEST_CASE("bad input: a row whose squared norm overflows is still checked (Infea
   p.A(0, 1) = p.A(1, 1) = huge * 1e-172;
   CHECK(solver.solve(p).status == ampc::QpStatus::Solved);
 }
+
+// Found by fuzzing (regression_huge_row_small_entry): an equality row with a −4.8e148
+// coefficient on a variable the solution puts at ≈ 0. The solver's x is accurate to round-off
+// (that entry is −1.1e-16 instead of ≈ −6e-149), which the huge coefficient turns into an aᵀx
+// residual of 5e132 — the residual of the exact solution rounded to doubles, not an error. The
+// contract measures it against ‖a‖₁‖x‖∞ε; the feasible set itself is checked by distance.
+TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Solved") {
+  const double inf = ampc::infinity<double>;
+  ampc::QpProblem<4, 3> p;
+  p.H << 28, 27, 27, 27, 27, 28, 27, 27, 27, 27, 28, 27, 27, 27, 27, 37;
+  p.g.setConstant(10);
+  const double huge = -4.75296851134266e+148;
+  p.A << 3, 3, -3, 0,  //
+      3, 3, 0, huge,   //
+      3, 3, 0, -3;
+  p.lbA << -3.90196078431373, 6.70567443252722e-77, -4.56862745098039;
+  p.ubA << -3.07843137254902, 6.70567443252722e-77, 5.43137254901961;
+  p.lb << -inf, 1, -1.6456093131914e-190, -inf;
+  p.ub << inf, 8.33333333333333, -1.6456093131914e-190, inf;
+  ampc::ActiveSetSolver<4, 3> solver;
+  const auto& r = solver.solve(p);
+  REQUIRE(r.status == ampc::QpStatus::Solved);
+  // The huge row pins x₄ to (3x₁ + 3x₂)/4.75e148 ≈ 0: its distance to the row's plane is tiny.
+  const double distance = std::abs(p.A.row(1).dot(r.x) - p.lbA(1)) / p.A.row(1).norm();
+  CHECK(distance <= 1e-15);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double x_scale = r.x.lpNorm<Eigen::Infinity>();
+  for (int i = 0; i < 3; ++i) {
+    const double ax = p.A.row(i).dot(r.x);
+    const double slack =
+        1e-9 * (1 + std::abs(p.ubA(i))) + 16 * eps * p.A.row(i).lpNorm<1>() * x_scale;
+    CHECK(ax <= p.ubA(i) + slack);
+    CHECK(ax >= p.lbA(i) - slack);
+  }
+  // The other rows and bounds: x₁ = 1 at its bound, row 1 active.
+  CHECK(r.x(1) == doctest::Approx(1.0));
+  CHECK(3 * r.x(0) + 3 * r.x(1) - 3 * r.x(2) == doctest::Approx(-3.07843137254902));
+}

@@ -202,11 +202,15 @@ class ActiveSetSolver {
     return x(id);
   }
   /// \f$|a|^T|x|\f$ of a side's normal: the scale of the round-off in evaluating \f$a^Tx\f$.
+  /// ‖a‖₁·‖x‖∞ of a side: the scale of the round-off in aᵀx at a computed x, whose every
+  /// entry carries an error of order ε‖x‖∞ (a huge coefficient meeting a tiny entry of x
+  /// still turns that error into a large aᵀx residual).
   [[nodiscard]] Scalar row_magnitude(int id, const VariableVector& x) const noexcept {
+    const Scalar x_scale = x.template lpNorm<Eigen::Infinity>();
     if constexpr (Nc > 0) {
-      if (id >= Nv) return At_.col(id - Nv).cwiseAbs().dot(x.cwiseAbs());
+      if (id >= Nv) return At_.col(id - Nv).template lpNorm<1>() * x_scale;
     }
-    return std::abs(x(id));
+    return x_scale;
   }
   [[nodiscard]] Scalar normal_norm(int id) const noexcept {
     if constexpr (Nc > 0) {
@@ -567,7 +571,7 @@ class ActiveSetSolver {
 
   /// Members are never re-tested by most_violated (they hold by construction). With badly
   /// scaled data round-off can still break one, so a Solved result re-checks them: each side
-  /// holds to the primal tolerance plus the round-off of evaluating aᵀx, 4·Nv·ε·|a|ᵀ|x|.
+  /// holds to the primal tolerance plus the round-off of aᵀx at a computed x, 4·Nv·ε·‖a‖₁‖x‖∞.
   [[nodiscard]] bool working_set_holds(const Problem& p) const noexcept {
     const Scalar roundoff = Scalar(4 * Nv) * std::numeric_limits<Scalar>::epsilon();
     for (int j = 0; j < working_set_size_; ++j) {
