@@ -201,16 +201,14 @@ class ActiveSetSolver {
     }
     return x(id);
   }
-  /// \f$|a|^T|x|\f$ of a side's normal: the scale of the round-off in evaluating \f$a^Tx\f$.
-  /// ‖a‖₁·‖x‖∞ of a side: the scale of the round-off in aᵀx at a computed x, whose every
-  /// entry carries an error of order ε‖x‖∞ (a huge coefficient meeting a tiny entry of x
-  /// still turns that error into a large aᵀx residual).
-  [[nodiscard]] Scalar row_magnitude(int id, const VariableVector& x) const noexcept {
-    const Scalar x_scale = x.template lpNorm<Eigen::Infinity>();
+  /// ‖a‖₁ of a side's normal (1 for a bound): times ε‖x‖∞ it scales the round-off in aᵀx at a
+  /// computed x, whose every entry carries an error of order ε‖x‖∞ (a huge coefficient meeting
+  /// a tiny entry of x still turns that error into a large aᵀx residual).
+  [[nodiscard]] Scalar normal_abs_sum(int id) const noexcept {
     if constexpr (Nc > 0) {
-      if (id >= Nv) return At_.col(id - Nv).template lpNorm<1>() * x_scale;
+      if (id >= Nv) return At_.col(id - Nv).template lpNorm<1>();
     }
-    return x_scale;
+    return Scalar(1);
   }
   [[nodiscard]] Scalar normal_norm(int id) const noexcept {
     if constexpr (Nc > 0) {
@@ -573,12 +571,13 @@ class ActiveSetSolver {
   /// scaled data round-off can still break one, so a Solved result re-checks them: each side
   /// holds to the primal tolerance plus the round-off of aᵀx at a computed x, 4·Nv·ε·‖a‖₁‖x‖∞.
   [[nodiscard]] bool working_set_holds(const Problem& p) const noexcept {
-    const Scalar roundoff = Scalar(4 * Nv) * std::numeric_limits<Scalar>::epsilon();
+    const Scalar roundoff = Scalar(4 * Nv) * std::numeric_limits<Scalar>::epsilon() *
+                            x_.template lpNorm<Eigen::Infinity>();
     for (int j = 0; j < working_set_size_; ++j) {
       const Member& m = members_[j];
       const Scalar b = side_bound(p, m.id, m.sign);
       const Scalar value = m.sign * row_value(m.id, x_);
-      if (!(value >= b - tolerance_for(b) - roundoff * row_magnitude(m.id, x_))) return false;
+      if (!(value >= b - tolerance_for(b) - roundoff * normal_abs_sum(m.id))) return false;
     }
     return true;
   }
