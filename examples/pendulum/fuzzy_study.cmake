@@ -44,9 +44,8 @@ set_tests_properties(pendulum_fuzzy_short PROPERTIES TIMEOUT 300)
 add_test(NAME pendulum_fuzzy_arguments
          COMMAND ${CMAKE_COMMAND} -DPENDULUM_FUZZY=$<TARGET_FILE:pendulum_fuzzy>
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_LIST_FILE})
-# The pulse study (m = 5) is what the demo workflow shows; the added-mass study is left out
-# until the 7-DOF added-mass plant stops failing with StepLimit above ~1.2 kg (see docs/fuzzy.md).
+# Both studies with m = 5 levels (Figures 5 and 9) are what the demo workflow shows.
 add_test(NAME pendulum_fuzzy
-         COMMAND pendulum_fuzzy --study pulse --levels 5
+         COMMAND pendulum_fuzzy --study all --levels 5
                  --out ${CMAKE_CURRENT_BINARY_DIR}/fuzzy_results)
 set_tests_properties(pendulum_fuzzy PROPERTIES LABELS demo TIMEOUT 600)

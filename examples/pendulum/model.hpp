@@ -168,14 +168,34 @@ struct NoExternalForce {
   [[nodiscard]] Vector3 operator()(double /*t*/) const noexcept { return Vector3::Zero(); }
 };
 
+/// The point where the spring of Fig. 7 hangs: the bottom of the sphere,
+/// A(q) = [x_c, y_c, 0] + (L_r + R_s) d(α, β), and its Jacobian ∂A/∂q (3×4).
+struct SpringAnchor {
+  Vector3 position;
+  ampc::Matrix<3, 4> jacobian;
+};
+
+[[nodiscard]] inline SpringAnchor spring_anchor(const Parameters& p, const ampc::Vector<4>& q) {
+  const double arm = p.rod_length + p.sphere_radius();
+  const auto rod = cardan_direction(q(2), q(3));
+  SpringAnchor anchor;
+  anchor.position = Vector3(q(0), q(1), 0.0) + arm * rod.d;
+  anchor.jacobian.setZero();
+  anchor.jacobian(0, 0) = 1.0;
+  anchor.jacobian(1, 1) = 1.0;
+  anchor.jacobian.col(2) = arm * rod.d_a;
+  anchor.jacobian.col(3) = arm * rod.d_b;
+  return anchor;
+}
+
 /// Mass matrix M(q) and the internal generalized forces f(q, q̇) = g − k (without drives,
 /// belt friction and external forces) of the 4-DOF model (Dof = 4, q = [x_c, y_c, α, β]) or the
-/// 7-DOF model with the added mass of Fig. 7 (Dof = 7, q = [x_c, y_c, α, β, γ, δ, ε]): a point
-/// mass m_a at p_a = [x_c, y_c, 0] + (L_r + R_s) d(α, β) + (ℓ₀ + ε) d(γ, δ), where d(γ, δ) is the
-/// spring direction in the same Cardan convention (angles relative to the inertial axes; for a
-/// point mass on a joint without bending stiffness this is equivalent to angles relative to
-/// the sphere) and ε the spring elongation. Its terms follow from the projection
-/// M += m_a J_aᵀ J_a, f −= m_a J_aᵀ σ_a, with J_a = ∂p_a/∂q and σ_a = J̇_a q̇.
+/// 7-DOF model with the added mass of Fig. 7 (Dof = 7, q = [x_c, y_c, α, β, p_a]): a point mass
+/// m_a at the inertial position p_a, held by a massless spring from the anchor A(q) (see
+/// @ref spring_anchor). Cartesian coordinates have no singularity however far the mass swings
+/// (swing angles on a Cardan joint lock at 90°). M = diag(M₄(q), m_a I₃); the spring force
+/// F = −k_s (ℓ − ℓ₀) n − c_s (w·n) n − c_t (w − (w·n) n), with s = p_a − A = ℓ n and the relative
+/// velocity w = ṗ_a − J_A q̇₄, acts on the mass, its reaction −F on the anchor (Q = −J_Aᵀ F).
 template <int Dof>
 void system_terms(const Parameters& p, const ampc::Vector<Dof>& q, const ampc::Vector<Dof>& qd,
                   ampc::Matrix<Dof, Dof>& m, ampc::Vector<Dof>& f) {
@@ -188,36 +208,23 @@ void system_terms(const Parameters& p, const ampc::Vector<Dof>& q, const ampc::V
   f.template head<4>() = applied_forces(p, q4, qd4) - velocity_forces(p, q4, qd4);
   if constexpr (Dof == 7) {
     const AddedMass& a = p.added_mass;
-    const double arm = p.rod_length + p.sphere_radius();
-    const double length = a.free_length + q(6);
-    const auto rod = cardan_direction(q(2), q(3));
-    const auto spring = cardan_direction(q(4), q(5));
-    ampc::Matrix<3, 7> j = ampc::Matrix<3, 7>::Zero();
-    j(0, 0) = 1.0;
-    j(1, 1) = 1.0;
-    j.col(2) = arm * rod.d_a;
-    j.col(3) = arm * rod.d_b;
-    j.col(4) = length * spring.d_a;
-    j.col(5) = length * spring.d_b;
-    j.col(6) = spring.d;
-    const double ad = qd(2), bd = qd(3), gd = qd(4), dd = qd(5), ed = qd(6);
-    const Vector3 sigma =
-        arm * (rod.d_aa * (ad * ad) + rod.d_ab * (2.0 * ad * bd) + rod.d_bb * (bd * bd)) +
-        length *
-            (spring.d_aa * (gd * gd) + spring.d_ab * (2.0 * gd * dd) + spring.d_bb * (dd * dd)) +
-        (2.0 * ed) * (spring.d_a * gd + spring.d_b * dd);
-    m += a.mass * j.transpose() * j;
-    f += j.transpose() * (Vector3(0.0, 0.0, -a.mass * p.gravity) - a.mass * sigma);
-    f(6) -= a.stiffness * q(6) + a.damping * ed;
-    // Joint damping on the swing relative to the sphere, with its reaction on the sphere.
-    const Vector2 relative_rate(gd - ad, dd - bd);
-    f.template segment<2>(4) -= a.swing_damping * relative_rate;
-    f.template segment<2>(2) += a.swing_damping * relative_rate;
+    const SpringAnchor anchor = spring_anchor(p, q4);
+    const Vector3 s = q.template tail<3>() - anchor.position;
+    const Vector3 w = qd.template tail<3>() - anchor.jacobian * qd4;
+    const double length = s.norm();
+    // A spring compressed to zero length has no direction; no motion of the study gets near.
+    const Vector3 n = length > 0 ? Vector3(s / length) : Vector3(0.0, 0.0, -1.0);
+    const double axial_rate = w.dot(n);
+    const Vector3 force = -(a.stiffness * (length - a.free_length) + a.damping * axial_rate) * n -
+                          a.transverse_damping * (w - axial_rate * n);
+    m.template bottomRightCorner<3, 3>().diagonal().setConstant(a.mass);
+    f.template tail<3>() = force + Vector3(0.0, 0.0, -a.mass * p.gravity);
+    f.template head<4>() -= anchor.jacobian.transpose() * force;
   }
 }
 
 /// Mechanical energy ½ q̇ᵀ M q̇ + V of the 4- or 7-DOF model (J), V = −g S cos α cos β
-/// (+ m_a g p_a,z + ½ k_s ε² with the added mass); the joint is the potential's origin.
+/// (+ m_a g z_a + ½ k_s (ℓ − ℓ₀)² with the added mass); the joint is the potential's origin.
 template <int Dof>
 [[nodiscard]] double mechanical_energy(const Parameters& p, const ampc::Vector<2 * Dof>& x) {
   const ampc::Vector<Dof> q = x.template head<Dof>();
@@ -227,12 +234,11 @@ template <int Dof>
   system_terms<Dof>(p, q, qd, m, unused);
   double potential = -p.gravity * p.static_moment() * std::cos(q(2)) * std::cos(q(3));
   if constexpr (Dof == 7) {
-    const auto rod = cardan_direction(q(2), q(3));
-    const auto spring = cardan_direction(q(4), q(5));
-    const double height = (p.rod_length + p.sphere_radius()) * rod.d(2) +
-                          (p.added_mass.free_length + q(6)) * spring.d(2);
-    potential +=
-        p.added_mass.mass * p.gravity * height + 0.5 * p.added_mass.stiffness * q(6) * q(6);
+    const AddedMass& a = p.added_mass;
+    const double stretch =
+        (q.template tail<3>() - spring_anchor(p, q.template head<4>()).position).norm() -
+        a.free_length;
+    potential += a.mass * p.gravity * q(6) + 0.5 * a.stiffness * stretch * stretch;
   }
   return 0.5 * qd.dot(m * qd) + potential;
 }
@@ -298,12 +304,15 @@ using PendulumDynamics = Dynamics<4, ExternalForce>;
 template <typename ExternalForce = NoExternalForce>
 using AddedMassDynamics = Dynamics<7, ExternalForce>;
 
-/// The state at rest in the lower equilibrium (2·Dof); with the added mass the spring carries
-/// its static elongation ε = m_a g / k_s.
+/// The state at rest in the lower equilibrium (2·Dof); with the added mass the mass hangs
+/// below the anchor on the spring stretched by its static elongation m_a g / k_s.
 template <int Dof>
 [[nodiscard]] ampc::Vector<2 * Dof> equilibrium_state(const Parameters& p) {
   ampc::Vector<2 * Dof> x = ampc::Vector<2 * Dof>::Zero();
-  if constexpr (Dof == 7) x(6) = p.added_mass.mass * p.gravity / p.added_mass.stiffness;
+  if constexpr (Dof == 7) {
+    const AddedMass& a = p.added_mass;
+    x(6) = -(p.rod_length + p.sphere_radius() + a.free_length + a.mass * p.gravity / a.stiffness);
+  }
   return x;
 }
 

@@ -49,17 +49,25 @@ def load(path):
     return t, signals
 
 
-def fuzzy_band(axis, t, levels, color, scale):
-    """Shades every α-cut of one fuzzy-valued signal; returns the nominal line."""
+def fuzzy_band(axis, t, levels, color, scale, floor):
+    """Shades every α-cut of one fuzzy-valued signal; returns the nominal line. Values below
+    floor are drawn at floor (for a logarithmic axis)."""
     top = len(levels) - 1
+
+    def scaled(values):
+        return [max(v * scale, floor) for v in values]
+
     for mu, lower, upper in levels[:-1]:
-        axis.fill_between(t, [v * scale for v in lower], [v * scale for v in upper], color=color,
-                          alpha=0.6 / top, linewidth=0)
+        axis.fill_between(t, scaled(lower), scaled(upper), color=color, alpha=0.6 / top,
+                          linewidth=0)
     nominal = levels[-1][1]
-    return axis.plot(t, [v * scale for v in nominal], color=color, linewidth=1.2)[0]
+    return axis.plot(t, scaled(nominal), color=color, linewidth=1.2)[0]
 
 
-def plot_study(directory, image_dir, study, panels, filename, title):
+def plot_study(directory, image_dir, study, panels, filename, title, per_controller=False,
+               floor=None):
+    """One panel per signal with all controllers; or, with per_controller, one panel per
+    controller and signal on a shared logarithmic axis with its lower end at floor."""
     found = []
     for key, label, color in CONTROLLERS:
         path = os.path.join(directory, f"fuzzy_{study}_{key}.csv")
@@ -67,10 +75,17 @@ def plot_study(directory, image_dir, study, panels, filename, title):
             found.append((label, color) + load(path))
     if not found:
         return None
-    fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4), squeeze=False)
-    for axis, (signal, scale, ylabel) in zip(axes[0], panels):
-        for label, color, t, signals in found:
-            fuzzy_band(axis, t, signals[signal], color, scale)
+    groups = ([(panel, [run]) for run in found for panel in panels] if per_controller
+              else [(panel, found) for panel in panels])
+    fig, axes = plt.subplots(1, len(groups), figsize=(5.5 * len(groups), 4), squeeze=False,
+                             sharey=per_controller)
+    for axis, ((signal, scale, ylabel), runs) in zip(axes[0], groups):
+        for label, color, t, signals in runs:
+            fuzzy_band(axis, t, signals[signal], color, scale,
+                       floor if floor is not None else -float("inf"))
+        if per_controller:
+            axis.set_yscale("log")
+            axis.set_title(runs[0][0], fontsize=9)
         axis.set(xlabel="time t [s]", ylabel=ylabel)
         axis.grid(True, alpha=0.3)
     levels = len(found[0][3][panels[0][0]]) - 1
@@ -99,7 +114,8 @@ def main(argv):
                    "fuzzy_pulse.png", "force pulse of eq. 19 with peak p₁ = ⟨0, 5, 10⟩ N"),
         plot_study(directory, image_dir, "added-mass",
                    [("e_r", 1e4, "tracking error e_r = ‖r_d − r‖² [cm²]")],
-                   "fuzzy_added_mass.png", "circle with added mass p₂ = ⟨0, 1, 2⟩ kg"),
+                   "fuzzy_added_mass.png", "circle with added mass p₂ = ⟨0, 1, 2⟩ kg",
+                   per_controller=True, floor=1e-3),
     ]
     written = [w for w in written if w is not None]
     if not written:

@@ -1,6 +1,6 @@
 // Invariants of the free motion: energy conservation with the carts held (the reduced model
-// of eq. 3 with ü = 0) and with free, frictionless carts (plus conservation of the cart
-// momenta, x_c and y_c being cyclic), for the pendulum and the added-mass variant; and
+// of eq. 3 with ü = 0) and with free, frictionless carts (plus conservation of the horizontal
+// momentum, x_c and y_c being cyclic), for the pendulum and the added-mass variant; and
 // dissipation with friction and damping switched on.
 #include <ampc/sim/zoh_plant.hpp>
 #include <pendulum/model.hpp>
@@ -36,7 +36,7 @@ pendulum::Parameters conservative() {
   p.friction.enabled = false;
   p.joint_damping = 0.0;
   p.added_mass.damping = 0.0;
-  p.added_mass.swing_damping = 0.0;
+  p.added_mass.transverse_damping = 0.0;
   return p;
 }
 
@@ -46,13 +46,17 @@ ampc::sim::IntegratorOptions<> tight() {
   return options;
 }
 
-// Generalized momentum of the cyclic cart coordinates, ∂T/∂q̇₀,₁ = (M q̇)₀,₁.
+// Horizontal momentum: the generalized momentum of the cyclic cart coordinates,
+// ∂T/∂q̇₀,₁ = (M q̇)₀,₁, plus, with the added mass, m_a ṗ_a,xy = (M q̇)₄,₅.
 template <int Dof>
-pendulum::Vector2 cart_momentum(const pendulum::Parameters& p, const ampc::Vector<2 * Dof>& x) {
+pendulum::Vector2 horizontal_momentum(const pendulum::Parameters& p,
+                                      const ampc::Vector<2 * Dof>& x) {
   ampc::Matrix<Dof, Dof> m;
   ampc::Vector<Dof> f;
   pendulum::system_terms<Dof>(p, x.template head<Dof>(), x.template tail<Dof>(), m, f);
-  return (m * x.template tail<Dof>()).template head<2>();
+  const ampc::Vector<Dof> momentum = m * x.template tail<Dof>();
+  if constexpr (Dof == 7) return momentum.template head<2>() + momentum.template segment<2>(4);
+  return momentum.template head<2>();
 }
 
 }  // namespace
@@ -83,13 +87,13 @@ TEST_CASE("energy: free frictionless carts conserve energy and cart momenta") {
                                                                 0.0, tight());
   const double e0 = pendulum::mechanical_energy<4>(p, x0);
   const double scale = e0 + p.gravity * p.static_moment();
-  const pendulum::Vector2 p0 = cart_momentum<4>(p, x0);
+  const pendulum::Vector2 p0 = horizontal_momentum<4>(p, x0);
   double drift = 0, momentum = 0;
   for (int k = 0; k < 2000; ++k) {
     REQUIRE(plant.advance(pendulum::Vector2::Zero(), 0.01) == ampc::sim::SimStatus::Success);
     drift =
         std::max(drift, std::abs(pendulum::mechanical_energy<4>(p, plant.state()) - e0) / scale);
-    momentum = std::max(momentum, (cart_momentum<4>(p, plant.state()) - p0).norm());
+    momentum = std::max(momentum, (horizontal_momentum<4>(p, plant.state()) - p0).norm());
   }
   MESSAGE("free carts: max relative energy drift over 20 s = " << drift);
   CHECK(drift <= 1e-6);
@@ -101,9 +105,9 @@ TEST_CASE("energy: the added-mass model conserves energy and cart momenta") {
   ampc::Vector<14> x0 = pendulum::equilibrium_state<7>(p);
   x0(2) = 0.3;
   x0(3) = -0.2;
-  x0(4) = -0.4;
-  x0(5) = 0.6;
-  x0(6) += 0.01;
+  // The mass 15 cm from the anchor, off the rod's axis, thrown sideways.
+  x0.segment<3>(4) = pendulum::spring_anchor(p, x0.head<4>()).position +
+                      pendulum::Vector3(0.05, -0.04, -0.13);
   x0(9) = 0.5;
   x0(11) = -1.0;
   x0(13) = 0.1;
@@ -113,13 +117,13 @@ TEST_CASE("energy: the added-mass model conserves energy and cart momenta") {
   const double e_rest = pendulum::mechanical_energy<7>(p, pendulum::equilibrium_state<7>(p));
   const double scale = e0 - e_rest;
   REQUIRE(scale > 1.0);
-  const pendulum::Vector2 p0 = cart_momentum<7>(p, x0);
+  const pendulum::Vector2 p0 = horizontal_momentum<7>(p, x0);
   double drift = 0, momentum = 0;
   for (int k = 0; k < 2000; ++k) {
     REQUIRE(plant.advance(pendulum::Vector2::Zero(), 0.01) == ampc::sim::SimStatus::Success);
     drift =
         std::max(drift, std::abs(pendulum::mechanical_energy<7>(p, plant.state()) - e0) / scale);
-    momentum = std::max(momentum, (cart_momentum<7>(p, plant.state()) - p0).norm());
+    momentum = std::max(momentum, (horizontal_momentum<7>(p, plant.state()) - p0).norm());
   }
   MESSAGE("added mass: max relative energy drift over 20 s = " << drift);
   CHECK(drift <= 1e-6);
@@ -131,7 +135,7 @@ TEST_CASE("energy: friction and damping only dissipate") {
   p.joint_damping = 0.05;
   ampc::Vector<14> x0 = pendulum::equilibrium_state<7>(p);
   x0(2) = 0.3;
-  x0(5) = 0.5;
+  x0(4) = 0.05;  // the mass displaced sideways
   x0(7) = 0.4;
   ampc::sim::ZohPlant<14, 2, pendulum::AddedMassDynamics<>> plant(pendulum::AddedMassDynamics<>(p),
                                                                   x0);

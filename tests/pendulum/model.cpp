@@ -54,13 +54,7 @@ double kinetic_energy_direct(const pendulum::Parameters& p, const ampc::Vector<D
              0.5 * omega_body.dot(rod_inertia * omega_body) +
              0.5 * p.sphere_mass * v_sphere.squaredNorm() +
              0.5 * p.sphere_inertia * omega_body.squaredNorm();
-  if constexpr (Dof == 7) {
-    const Rotation spring = cardan_rotation(q(4), q(5), qd(4), qd(5));
-    const double length = p.added_mass.free_length + q(6);
-    const Vector3 v_mass = pivot_velocity + rod.rate * down * (p.rod_length + p.sphere_radius()) +
-                           spring.r * down * qd(6) + spring.rate * down * length;
-    t += 0.5 * p.added_mass.mass * v_mass.squaredNorm();
-  }
+  if constexpr (Dof == 7) t += 0.5 * p.added_mass.mass * qd.template tail<3>().squaredNorm();
   return t;
 }
 
@@ -72,10 +66,10 @@ double potential_energy_direct(const pendulum::Parameters& p, const ampc::Vector
   const double z_sphere = (r * down * p.rod_length)(2);
   double v = p.gravity * (p.rod_mass * z_rod + p.sphere_mass * z_sphere);
   if constexpr (Dof == 7) {
-    const Matrix3 rs = cardan_rotation(q(4), q(5), 0, 0).r;
-    const double z = (r * down * (p.rod_length + p.sphere_radius()))(2) +
-                     (rs * down * (p.added_mass.free_length + q(6)))(2);
-    v += p.added_mass.mass * p.gravity * z + 0.5 * p.added_mass.stiffness * q(6) * q(6);
+    const Vector3 anchor =
+        Vector3(q(0), q(1), 0) + r * down * (p.rod_length + p.sphere_radius());
+    const double stretch = (q.template tail<3>() - anchor).norm() - p.added_mass.free_length;
+    v += p.added_mass.mass * p.gravity * q(6) + 0.5 * p.added_mass.stiffness * stretch * stretch;
   }
   return v;
 }
@@ -152,9 +146,9 @@ TEST_CASE("model: M(q), k, g of the Lagrange derivation equal the rigid-body ene
 TEST_CASE("model: the added-mass terms equal the rigid-body energies (7 DOF)") {
   pendulum::Parameters p;
   p.added_mass.damping = 0.0;
-  p.added_mass.swing_damping = 0.0;
+  p.added_mass.transverse_damping = 0.0;
   ampc::Vector<7> q;
-  q << 0.2, -0.1, 0.4, -0.3, 0.9, 0.5, 0.03;
+  q << 0.2, -0.1, 0.4, -0.3, 0.55, 0.35, -1.3;  // the mass 13 cm from the anchor
   ampc::Vector<7> qd;
   qd << -0.4, 0.6, 1.1, -0.9, 2.0, -1.5, 0.4;
   check_against_direct<7>(p, q, qd);

@@ -74,7 +74,7 @@ TEST_CASE("paper claims: under the pulse, dr deflects least (holds); adaptive is
   CHECK(adaptive > mpc);
 }
 
-TEST_CASE("paper claims: on the circle and with the added mass, mpc tracks best here") {
+TEST_CASE("paper claims: within 10 s on the circle and with the added mass, mpc tracks best") {
   const auto& r = results();
   for (const Scenario scenario : {Scenario::Circle, Scenario::AddedMass}) {
     CAPTURE(pendulum::to_string(scenario));
@@ -86,14 +86,46 @@ TEST_CASE("paper claims: on the circle and with the added mass, mpc tracks best 
     // The paper has adaptive and dr below mpc: the simulation contradicts it (docs/pendulum.md).
     CHECK(mpc < adaptive);
     CHECK(mpc < dr);
-    // All three track the 30 cm circle to within a centimetre RMS.
-    CHECK(std::sqrt(std::max({mpc, adaptive, dr})) < 0.02);
   }
-  // The added mass degrades every controller's tracking.
+  // All three track the 30 cm circle to within a centimetre RMS.
+  for (const ControllerKind kind : pendulum::all_controllers) {
+    CHECK(std::sqrt(r(Scenario::Circle, kind).rms_tracking_error) < 0.01);
+  }
+  // The added mass degrades every controller's tracking; dr's swings grow (see the soak).
   for (const ControllerKind kind : pendulum::all_controllers) {
     CHECK(r(Scenario::AddedMass, kind).rms_tracking_error >
           r(Scenario::Circle, kind).rms_tracking_error);
   }
+  CHECK(r(Scenario::AddedMass, ControllerKind::DisturbanceRejection).rms_tracking_error >
+        5 * r(Scenario::AddedMass, ControllerKind::Mpc).rms_tracking_error);
+}
+
+namespace {
+
+// RMS of e_r over the samples from @p from seconds on (m²).
+double rms_after(const pendulum::RunResult& run, double from) {
+  double sum = 0;
+  int count = 0;
+  for (const pendulum::Sample& s : run.samples) {
+    if (s.t < from) continue;
+    sum += s.tracking_error * s.tracking_error;
+    ++count;
+  }
+  return count > 0 ? std::sqrt(sum / count) : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("paper claims: once adapted (after 40 s) adaptive tracks the added mass best (holds)") {
+  pendulum::RunConfig config;
+  config.scenario = Scenario::AddedMass;
+  config.settings.duration = 60;
+  const double mpc = rms_after(pendulum::run_closed_loop(config, ControllerKind::Mpc), 40);
+  const double adaptive =
+      rms_after(pendulum::run_closed_loop(config, ControllerKind::Adaptive), 40);
+  MESSAGE("rms e_r over 40..60 s [cm²]: mpc " << 1e4 * mpc << ", adaptive " << 1e4 * adaptive);
+  // The paper's claim, once θ̂ has settled: mpc keeps its offset, adaptive removes most of it.
+  CHECK(adaptive < 0.5 * mpc);
 }
 
 TEST_CASE("paper claims: the results table of docs/pendulum.md equals the simulation") {

@@ -93,11 +93,23 @@ TEST_CASE("soak: dr on the added-mass plant loses stability, its outputs stay fi
   const pendulum::RunResult run =
       pendulum::run_closed_loop(config, pendulum::ControllerKind::DisturbanceRejection);
   const pendulum::RunSummary& s = run.summary;
+  double late = 0;
+  int late_count = 0;
+  for (const pendulum::Sample& sample : run.samples) {
+    if (sample.t < 40) continue;
+    late += sample.tracking_error * sample.tracking_error;
+    ++late_count;
+  }
+  REQUIRE(late_count > 0);
+  const double late_rms = std::sqrt(late / late_count);
   MESSAGE("dr, added mass: plant " << std::string(ampc::sim::to_string(s.plant_status)) << " after "
-                                   << s.samples << " samples, max cart " << s.max_cart_travel);
-  // The growing swing of the mass makes the integrator give up (documented, not hidden)...
-  CHECK(s.plant_status == ampc::sim::SimStatus::StepLimit);
-  CHECK(s.samples < 6000);
+                                   << s.samples << " samples, rms e_r over 40..60 s "
+                                   << 1e4 * late_rms << " cm², max cart " << s.max_cart_travel);
+  // The swing of the mass grows into a limit cycle held by the travel limits (documented in
+  // docs/pendulum.md, not hidden): two orders of magnitude above mpc's 0.33 cm² on this plant...
+  REQUIRE(s.plant_status == ampc::sim::SimStatus::Success);
+  CHECK(s.samples == 6000);
+  CHECK(1e4 * late_rms > 30.0);
   // ...while the controller's outputs stay finite, solved and within the travel limits.
   const OutputCheck outputs = check_outputs(run);
   CHECK(outputs.non_finite == 0);
