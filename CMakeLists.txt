@@ -15,7 +15,8 @@ option(AMPC_BUILD_TESTS "Build the ampc unit tests" ${AMPC_IS_TOP_LEVEL})
 option(AMPC_BUILD_EXAMPLES "Build the ampc examples" ${AMPC_IS_TOP_LEVEL})
 option(AMPC_BUILD_BENCHMARKS "Build the ampc benchmarks" ${AMPC_IS_TOP_LEVEL})
 option(AMPC_BENCH_SCALING
-       "With the benchmarks: also the P/M scaling benchmark (18 MPC sizes, slow to compile)" OFF)
+       "With the benchmarks: also the P/M scaling benchmark (18 MPC instantiations, slow build)"
+       OFF)
 option(AMPC_BUILD_PACKAGING_CHECKS
        "With the tests: consumers, self-contained headers, -fno-exceptions and compile-fail checks"
        ON)

@@ -2,8 +2,8 @@
 # each runs as a ctest test labelled `bench`, writing JSON into the build directory.
 add_custom_target(ampc_benchmarks)
 file(GLOB AMPC_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# mpc_scaling.cpp instantiates the controllers at 18 horizon sizes: only with AMPC_BENCH_SCALING
-# (the release preset), so that the test and asan builds do not pay for its compile time.
+# mpc_scaling.cpp instantiates two controllers at 9 horizon sizes each: built only with
+# AMPC_BENCH_SCALING (the release preset), so the test and asan builds skip its compile time.
 if(NOT AMPC_BENCH_SCALING)
   list(REMOVE_ITEM AMPC_BENCHMARK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mpc_scaling.cpp)
 endif()
