@@ -2,11 +2,11 @@
 // Contract checks shared by the fuzz targets: an abort-on-failure `require`, and a heap
 // allocation counter built on the sanitizer allocator's malloc/free hooks. The hooks see every
 // allocation of the process (operator new and Eigen's std::malloc alike), which a replacement
-// operator new alone would miss.
+// operator new alone would miss. The count is per thread: libFuzzer's own threads (the RSS
+// monitor wakes every second and allocates) must not be blamed on the code under test.
 
 #include <sanitizer/allocator_interface.h>
 
-#include <atomic>
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
@@ -14,7 +14,7 @@
 
 namespace ampc::fuzz {
 
-inline std::atomic<long> heap_allocations{0};
+inline thread_local long heap_allocations = 0;
 
 namespace detail {
 inline void count_malloc(const volatile void*, std::size_t) {
@@ -33,11 +33,11 @@ inline void require(bool condition, const char* what) {
   std::abort();
 }
 
-/// Counts the heap allocations made while it is alive.
+/// Counts the heap allocations the calling thread makes while it is alive.
 class AllocationScope {
  public:
-  AllocationScope() noexcept : start_(heap_allocations.load()) {}
-  [[nodiscard]] long count() const noexcept { return heap_allocations.load() - start_; }
+  AllocationScope() noexcept : start_(heap_allocations) {}
+  [[nodiscard]] long count() const noexcept { return heap_allocations - start_; }
 
  private:
   long start_;

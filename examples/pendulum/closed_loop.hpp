@@ -115,17 +115,31 @@ struct RunResult {
   std::vector<Sample> samples;  ///< empty unless RunConfig::record
 };
 
+/// The simulated plant of `simulate<Dof>`: the model of model.hpp under a zero-order hold.
+template <int Dof>
+using ClosedLoopPlant = ampc::sim::ZohPlant<2 * Dof, 2, Dynamics<Dof, SpherePulse>>;
+
+/// Scenario events between samples: none.
+struct NoEvents {
+  template <int Dof>
+  void operator()(double /*t*/, ClosedLoopPlant<Dof>& /*plant*/) noexcept {}
+};
+
 /// Runs @p config's scenario with @p controller on the plant with Dof = 4 (pendulum) or 7
 /// (added mass). The plant starts at rest in the lower equilibrium, the set-point at 0.
-template <int Dof, OuterLoopController Controller>
-[[nodiscard]] RunResult simulate(const RunConfig& config, Controller& controller) {
+/// @param events called as `events.template operator()<Dof>(t, plant)` at every sample
+///               time t before the measurement, to change the plant (disturbance schedules,
+///               attaching the mass); see tests/pendulum/soak.cpp
+template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
+[[nodiscard]] RunResult simulate(const RunConfig& config, Controller& controller,
+                                 Events&& events = {}) {
   Parameters plant_parameters = config.plant;
   plant_parameters.added_mass.mass = config.settings.added_mass;
   const SphereReference reference = scenario_reference(config.scenario, config.settings);
-  using Plant = ampc::sim::ZohPlant<2 * Dof, 2, Dynamics<Dof, SpherePulse>>;
-  Plant plant(Dynamics<Dof, SpherePulse>(plant_parameters,
-                                         scenario_force(config.scenario, config.settings)),
-              equilibrium_state<Dof>(plant_parameters), 0.0, config.integrator);
+  ClosedLoopPlant<Dof> plant(
+      Dynamics<Dof, SpherePulse>(plant_parameters,
+                                 scenario_force(config.scenario, config.settings)),
+      equilibrium_state<Dof>(plant_parameters), 0.0, config.integrator);
   Encoders encoders(config.encoders, config.seed);
   CartPositionLoop inner;
   RunResult result;
@@ -144,6 +158,7 @@ template <int Dof, OuterLoopController Controller>
   ControlDecision decision;
   for (int k = 0; k < steps; ++k) {
     const double t = k * outer_sample_time;
+    events.template operator()<Dof>(t, plant);
     const ampc::Vector<4> q = plant.state().template head<4>();
     const Vector2 y = measured_sphere_position(plant_parameters, encoders.read(q));
     for (int i = 0; i < prediction_horizon; ++i) {

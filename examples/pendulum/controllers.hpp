@@ -18,6 +18,8 @@
 #include <memory>
 #include <optional>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
 namespace pendulum {
 
@@ -66,6 +68,10 @@ struct EstimatorTuning {
   double theta_b_variance = 1e-9;
   /// Initial variance of θ (θ̂₀ = 0).
   double theta_initial_variance = 1e-6;
+  /// Leakage σ of θ towards the nominal model per sample (ParameterAugmentedModel::
+  /// set_parameter_leakage), a 100 s time constant; 0 is eq. 11's random walk, with which θ̂
+  /// drifts for 20 minutes on the added-mass plant and tracking degrades 20× (the soak).
+  double theta_leakage = 1e-4;
   /// Random-walk variance of the input disturbance d (m²) per sample.
   double disturbance_variance = 1e-7;
 };
@@ -152,6 +158,8 @@ class NominalController {
 
   /// True when the filter and the MPC accepted their setup.
   [[nodiscard]] bool ok() const noexcept { return ok_; }
+  /// The state estimator (to inspect its estimate and covariance).
+  [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
   /// One outer sample (the @ref OuterLoopController interface).
   void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept {
@@ -182,6 +190,7 @@ class AdaptiveController {
   AdaptiveController(const ampc::DiscreteStateSpace<4, 2, 2>& model,
                      const ControllerSettings& settings)
       : augmented_(ampc::make_acceleration_parameter_model(model)),
+        leakage_ok_(augmented_.set_parameter_leakage(settings.estimator.theta_leakage)),
         filter_(augmented_.process(), augmented_.measurement()) {
     const EstimatorTuning& t = settings.estimator;
     const ampc::Matrix<6, 6> theta_noise =
@@ -192,7 +201,8 @@ class AdaptiveController {
     const ampc::Matrix<10, 10> p0 = ampc::augmented_covariance(
         ampc::Matrix<4, 4>(10 * x_noise + 1e-8 * ampc::Matrix<4, 4>::Identity()),
         ampc::Matrix<6, 6>(t.theta_initial_variance * ampc::Matrix<6, 6>::Identity()));
-    ok_ = ampc::succeeded(filter_.configure(ampc::augmented_covariance(x_noise, theta_noise),
+    ok_ = leakage_ok_ &&
+          ampc::succeeded(filter_.configure(ampc::augmented_covariance(x_noise, theta_noise),
                                             detail::measurement_noise(t))) &&
           ampc::succeeded(filter_.reset(ampc::Vector<10>::Zero(), p0)) &&
           mpc_.configure(model, settings.mpc) == ampc::MpcStatus::Success;
@@ -200,6 +210,8 @@ class AdaptiveController {
 
   /// True when the filter and the MPC accepted their setup.
   [[nodiscard]] bool ok() const noexcept { return ok_; }
+  /// The state estimator (to inspect its estimate and covariance).
+  [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
   /// One outer sample (the @ref OuterLoopController interface).
   void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept {
@@ -215,6 +227,7 @@ class AdaptiveController {
 
  private:
   Augmented augmented_;
+  bool leakage_ok_;  // before filter_: the filter's process copies the model with its leakage
   ampc::UnscentedKalmanFilter<10, 2, 2, Process, Measurement> filter_;
   AdaptiveMpc mpc_;
   Vector2 u_prev_ = Vector2::Zero();
@@ -244,6 +257,8 @@ class DisturbanceRejectionController {
 
   /// True when the filter and the MPC accepted their setup.
   [[nodiscard]] bool ok() const noexcept { return ok_; }
+  /// The state estimator (to inspect its estimate and covariance).
+  [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
   /// One outer sample (the @ref OuterLoopController interface).
   void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept {
@@ -267,36 +282,47 @@ static_assert(OuterLoopController<NominalController>);
 static_assert(OuterLoopController<AdaptiveController>);
 static_assert(OuterLoopController<DisturbanceRejectionController>);
 
-/// Runs @p config's scenario with the controller @p kind, built on the prediction model of
-/// @p settings.model_parameters (the controllers never see the plant's parameters or the added
-/// mass). Thread-safe: no global state, every run owns its plant, encoders and controller.
+/// Builds the controller @p kind on the prediction model of @p settings.model_parameters
+/// (the controllers never see the plant's parameters or the added mass) and returns
+/// `use(controller)`, or std::nullopt when the model or the controller's setup fails.
+/// The controllers hold their filters and QP data by value (tens of kB): they live on the heap.
+template <typename Use>
+[[nodiscard]] auto with_controller(ControllerKind kind, const ControllerSettings& settings,
+                                   Use&& use)
+    -> std::optional<decltype(use(std::declval<NominalController&>()))> {
+  const auto model = make_prediction_model(settings.model_parameters, outer_sample_time);
+  if (!model) return std::nullopt;
+  const auto& discrete = model.system.discrete;
+  const auto build_and_use =
+      [&](auto tag) -> std::optional<decltype(use(std::declval<NominalController&>()))> {
+    using Controller = typename decltype(tag)::type;
+    const auto c = std::make_unique<Controller>(discrete, settings);
+    if (!c->ok()) return std::nullopt;
+    return use(*c);
+  };
+  switch (kind) {
+    case ControllerKind::Mpc:
+      return build_and_use(std::type_identity<NominalController>{});
+    case ControllerKind::Adaptive:
+      return build_and_use(std::type_identity<AdaptiveController>{});
+    case ControllerKind::DisturbanceRejection:
+      return build_and_use(std::type_identity<DisturbanceRejectionController>{});
+  }
+  return std::nullopt;
+}
+
+/// Runs @p config's scenario with the controller @p kind (see @ref with_controller).
+/// Thread-safe: no global state, every run owns its plant, encoders and controller.
 /// A setup failure returns a result with `plant_status = InvalidOptions` and no samples.
 [[nodiscard]] inline RunResult run_closed_loop(const RunConfig& config, ControllerKind kind,
                                                const ControllerSettings& settings = {}) {
-  RunResult failed;
-  failed.summary.plant_status = ampc::sim::SimStatus::InvalidOptions;
-  const auto model = make_prediction_model(settings.model_parameters, outer_sample_time);
-  if (!model) return failed;
-  const auto& discrete = model.system.discrete;
-  const auto run = [&config](auto& controller) {
+  auto result = with_controller(kind, settings, [&config](auto& controller) {
     return config.scenario == Scenario::AddedMass ? simulate<7>(config, controller)
                                                   : simulate<4>(config, controller);
-  };
-  // The controllers hold their filters and QP data by value; keep them off the stack.
-  switch (kind) {
-    case ControllerKind::Mpc: {
-      const auto c = std::make_unique<NominalController>(discrete, settings);
-      return c->ok() ? run(*c) : failed;
-    }
-    case ControllerKind::Adaptive: {
-      const auto c = std::make_unique<AdaptiveController>(discrete, settings);
-      return c->ok() ? run(*c) : failed;
-    }
-    case ControllerKind::DisturbanceRejection: {
-      const auto c = std::make_unique<DisturbanceRejectionController>(discrete, settings);
-      return c->ok() ? run(*c) : failed;
-    }
-  }
+  });
+  if (result) return std::move(*result);
+  RunResult failed;
+  failed.summary.plant_status = ampc::sim::SimStatus::InvalidOptions;
   return failed;
 }
 

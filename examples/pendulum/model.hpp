@@ -196,9 +196,12 @@ struct SpringAnchor {
 /// (swing angles on a Cardan joint lock at 90°). M = diag(M₄(q), m_a I₃); the spring force
 /// F = −k_s (ℓ − ℓ₀) n − c_s (w·n) n − c_t (w − (w·n) n), with s = p_a − A = ℓ n and the relative
 /// velocity w = ṗ_a − J_A q̇₄, acts on the mass, its reaction −F on the anchor (Q = −J_Aᵀ F).
+///
+/// A detached mass (@p mass_attached false, Dof = 7) is parked: no spring, no gravity, no
+/// reaction on the pendulum, so it stays where it is; see @ref hang_added_mass to re-attach.
 template <int Dof>
 void system_terms(const Parameters& p, const ampc::Vector<Dof>& q, const ampc::Vector<Dof>& qd,
-                  ampc::Matrix<Dof, Dof>& m, ampc::Vector<Dof>& f) {
+                  ampc::Matrix<Dof, Dof>& m, ampc::Vector<Dof>& f, bool mass_attached = true) {
   static_assert(Dof == 4 || Dof == 7, "system_terms: Dof is 4 (pendulum) or 7 (added mass)");
   const ampc::Vector<4> q4 = q.template head<4>();
   const ampc::Vector<4> qd4 = qd.template head<4>();
@@ -218,6 +221,7 @@ void system_terms(const Parameters& p, const ampc::Vector<Dof>& q, const ampc::V
     const Vector3 force = -(a.stiffness * (length - a.free_length) + a.damping * axial_rate) * n -
                           a.transverse_damping * (w - axial_rate * n);
     m.template bottomRightCorner<3, 3>().diagonal().setConstant(a.mass);
+    if (!mass_attached) return;
     f.template tail<3>() = force + Vector3(0.0, 0.0, -a.mass * p.gravity);
     f.template head<4>() -= anchor.jacobian.transpose() * force;
   }
@@ -275,7 +279,7 @@ class Dynamics {
     const ampc::Vector<Dof> qd = x.template tail<Dof>();
     ampc::Matrix<Dof, Dof> m;
     ampc::Vector<Dof> f;
-    system_terms<Dof>(parameters_, q, qd, m, f);
+    system_terms<Dof>(parameters_, q, qd, m, f, mass_attached_);
     f.template head<4>() += input_ * torque;
     f.template head<2>() += belt_friction(parameters_.friction, qd.template head<2>());
     f.template head<4>() +=
@@ -290,11 +294,18 @@ class Dynamics {
   [[nodiscard]] const Parameters& parameters() const noexcept { return parameters_; }
   /// The external force (e.g. to set the pulse amplitude).
   [[nodiscard]] ExternalForce& force() noexcept { return force_; }
+  /// Detaches (false) or re-attaches (true) the added mass (Dof = 7; see @ref system_terms).
+  /// Detach with the mass at rest and re-attach via @ref hang_added_mass, or the spring
+  /// snaps: the state is the caller's (`ZohPlant::reset`).
+  void set_mass_attached(bool attached) noexcept { mass_attached_ = attached; }
+  /// Whether the added mass hangs on the pendulum (always true for Dof = 4).
+  [[nodiscard]] bool mass_attached() const noexcept { return mass_attached_; }
 
  private:
   Parameters parameters_;
   ExternalForce force_;
   ampc::Matrix<4, 2> input_;
+  bool mass_attached_ = true;
 };
 
 /// The 4-DOF pendulum plant (8 states).
@@ -304,16 +315,25 @@ using PendulumDynamics = Dynamics<4, ExternalForce>;
 template <typename ExternalForce = NoExternalForce>
 using AddedMassDynamics = Dynamics<7, ExternalForce>;
 
+/// @p x (14 states) with the added mass hung on the spring at the anchor A(q): at rest
+/// relative to A (ṗ_a = Ȧ), its static elongation m_a g / k_s below it — how a mass is
+/// attached to the moving pendulum in the soak, and the equilibrium's mass position.
+[[nodiscard]] inline ampc::Vector<14> hang_added_mass(const Parameters& p, ampc::Vector<14> x) {
+  const AddedMass& a = p.added_mass;
+  const SpringAnchor anchor = spring_anchor(p, x.head<4>());
+  x.segment<3>(4) =
+      anchor.position - Vector3(0.0, 0.0, a.free_length + a.mass * p.gravity / a.stiffness);
+  x.tail<3>() = anchor.jacobian * x.segment<4>(7);
+  return x;
+}
+
 /// The state at rest in the lower equilibrium (2·Dof); with the added mass the mass hangs
 /// below the anchor on the spring stretched by its static elongation m_a g / k_s.
 template <int Dof>
 [[nodiscard]] ampc::Vector<2 * Dof> equilibrium_state(const Parameters& p) {
-  ampc::Vector<2 * Dof> x = ampc::Vector<2 * Dof>::Zero();
-  if constexpr (Dof == 7) {
-    const AddedMass& a = p.added_mass;
-    x(6) = -(p.rod_length + p.sphere_radius() + a.free_length + a.mass * p.gravity / a.stiffness);
-  }
-  return x;
+  const ampc::Vector<2 * Dof> rest = ampc::Vector<2 * Dof>::Zero();
+  if constexpr (Dof == 7) return hang_added_mass(p, rest);
+  return rest;
 }
 
 }  // namespace pendulum

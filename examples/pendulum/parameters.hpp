@@ -24,11 +24,11 @@ struct BeltFriction {
 
 /// The mass of Fig. 7 on a universal-mounted spring at the bottom of the sphere (a point mass).
 struct AddedMass {
-  double mass = 1.0;            ///< m_a in kg (the paper's nominal p̂₂)
-  double free_length = 0.10;       ///< ℓ₀ in m, joint to mass, unloaded
-  double stiffness = 400.0;        ///< k_s in N/m: static stretch m_a g / k_s ≈ 2.5 cm, axial 3.2 Hz
-  double damping = 2.0;            ///< c_s in N s/m along the spring (ζ ≈ 0.05)
-  double transverse_damping = 0.7; ///< c_t in N s/m across the spring (ζ ≈ 0.04 of the swing)
+  double mass = 1.0;          ///< m_a in kg (the paper's nominal p̂₂)
+  double free_length = 0.10;  ///< ℓ₀ in m, joint to mass, unloaded
+  double stiffness = 400.0;   ///< k_s in N/m: static stretch m_a g / k_s ≈ 2.5 cm, axial 3.2 Hz
+  double damping = 2.0;       ///< c_s in N s/m along the spring (ζ ≈ 0.05)
+  double transverse_damping = 0.7;  ///< c_t in N s/m across the spring (ζ ≈ 0.04 of the swing)
 };
 
 /// Parameters of the multibody model of eq. 1. Defaults: Table 1 and the documented choices.

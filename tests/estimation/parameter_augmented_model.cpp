@@ -1,5 +1,6 @@
 #include "estimation_test_support.hpp"
 
+#include <limits>
 #include <random>
 
 using ampc::EstimationStatus;
@@ -114,4 +115,50 @@ TEST_CASE("UKF on the parameter-augmented model converges to the true parameters
   }
   // The random inputs drive the oscillators to |x| ≈ 3e3: the state error is relative.
   CHECK((decltype(model)::state(ukf.state()) - x).norm() <= 1e-5 * x.norm());
+}
+
+TEST_CASE("ParameterAugmentedModel: leakage decays θ; without excitation its variance settles") {
+  const auto nominal = ampc::test::oscillator_pair();
+  auto model = ampc::make_acceleration_parameter_model(nominal);
+  using Model = decltype(model);
+  CHECK(model.parameter_leakage() == 0.0);
+  for (const double bad :
+       {-1e-3, 1.0, 2.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    CAPTURE(bad);
+    CHECK_FALSE(model.set_parameter_leakage(bad));
+  }
+  CHECK(model.parameter_leakage() == 0.0);  // unchanged by the failed calls
+  const double sigma = 0.01;
+  REQUIRE(model.set_parameter_leakage(sigma));
+  ampc::Vector<6> theta;
+  theta << 0.1, -0.2, 0.3, -0.4, 0.5, -0.6;
+  const ampc::Vector<4> x(0.3, -0.7, 1.1, 0.2);
+  const ampc::Vector<2> u(-0.4, 0.9);
+  const auto next = model.next_state(Model::augment(x, theta), u);
+  CHECK((Model::parameters(next) - (1 - sigma) * theta).norm() <= 1e-15);
+  // The state part still uses θ_k, not the decayed value (eq. 11's order).
+  CHECK((Model::state(next) - model.system(theta).next_state(x, u)).norm() <= 1e-14);
+
+  // At x = 0, u = 0 the outputs carry no information about θ: its covariance follows
+  // P ← (1 − σ)² P + q exactly and settles at q / (1 − (1 − σ)²), the closed form.
+  auto ukf = ampc::make_unscented_kalman_filter<10, 2, 2>(model.process(), model.measurement());
+  const double q = 1e-6;
+  REQUIRE(ukf.configure(
+              ampc::augmented_covariance(ampc::Matrix<4, 4>(1e-8 * ampc::Matrix<4, 4>::Identity()),
+                                         ampc::Matrix<6, 6>(q * ampc::Matrix<6, 6>::Identity())),
+              1e-6 * ampc::Matrix<2, 2>::Identity()) == EstimationStatus::Success);
+  REQUIRE(ukf.reset(ampc::Vector<10>::Zero(), ampc::Matrix<10, 10>::Identity() * 1e-4) ==
+          EstimationStatus::Success);
+  double expected = 1e-4;
+  for (int k = 0; k < 2000; ++k) {
+    REQUIRE(ampc::succeeded(ukf.step(ampc::Vector<2>::Zero(), ampc::Vector<2>::Zero())));
+    expected = (1 - sigma) * (1 - sigma) * expected + q;
+  }
+  const double stationary = q / (1 - (1 - sigma) * (1 - sigma));
+  CHECK(std::abs(expected - stationary) <= 1e-9 * stationary);  // 2000 samples: settled
+  for (int i = 4; i < 10; ++i) {
+    CAPTURE(i);
+    CHECK(ukf.covariance()(i, i) == doctest::Approx(stationary).epsilon(1e-6));
+  }
+  CHECK(Model::parameters(ukf.state()).norm() <= 1e-30);  // zero up to the sigma points' round-off
 }

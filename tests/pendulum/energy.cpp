@@ -106,8 +106,8 @@ TEST_CASE("energy: the added-mass model conserves energy and cart momenta") {
   x0(2) = 0.3;
   x0(3) = -0.2;
   // The mass 15 cm from the anchor, off the rod's axis, thrown sideways.
-  x0.segment<3>(4) = pendulum::spring_anchor(p, x0.head<4>()).position +
-                      pendulum::Vector3(0.05, -0.04, -0.13);
+  x0.segment<3>(4) =
+      pendulum::spring_anchor(p, x0.head<4>()).position + pendulum::Vector3(0.05, -0.04, -0.13);
   x0(9) = 0.5;
   x0(11) = -1.0;
   x0(13) = 0.1;

@@ -66,8 +66,7 @@ double potential_energy_direct(const pendulum::Parameters& p, const ampc::Vector
   const double z_sphere = (r * down * p.rod_length)(2);
   double v = p.gravity * (p.rod_mass * z_rod + p.sphere_mass * z_sphere);
   if constexpr (Dof == 7) {
-    const Vector3 anchor =
-        Vector3(q(0), q(1), 0) + r * down * (p.rod_length + p.sphere_radius());
+    const Vector3 anchor = Vector3(q(0), q(1), 0) + r * down * (p.rod_length + p.sphere_radius());
     const double stretch = (q.template tail<3>() - anchor).norm() - p.added_mass.free_length;
     v += p.added_mass.mass * p.gravity * q(6) + 0.5 * p.added_mass.stiffness * stretch * stretch;
   }

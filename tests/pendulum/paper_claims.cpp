@@ -1,7 +1,7 @@
 // The paper's claims about the three controllers (Section 4), checked in simulation on the
 // nonlinear plant with the demo's default settings. Claims that hold are asserted; claims the
 // simulation contradicts are asserted as the deviation docs/pendulum.md reports, and the
-// results table there must equal these runs, so the page cannot drift from the code.
+// results tables there and in README.md must equal these runs, so the pages cannot drift.
 #include <pendulum/controllers.hpp>
 
 #include <docs_snippet.hpp>
@@ -128,32 +128,35 @@ TEST_CASE("paper claims: once adapted (after 40 s) adaptive tracks the added mas
   CHECK(adaptive < 0.5 * mpc);
 }
 
-TEST_CASE("paper claims: the results table of docs/pendulum.md equals the simulation") {
+TEST_CASE("paper claims: the results tables of docs/pendulum.md and README.md equal the runs") {
   const std::string here = __FILE__;
   const std::string root = here.substr(0, here.rfind("/tests/pendulum/"));
-  const std::string table = ampc::test::region(ampc::test::read_file(root + "/docs/pendulum.md"),
-                                               "<!-- results table -->");
-  REQUIRE_FALSE(table.empty());
-  int rows = 0;
-  std::istringstream lines(table);
-  for (std::string line; std::getline(lines, line);) {
-    // | scenario | controller | rms e_r | max e_r | max deflection | max cart |
-    std::istringstream cells(line);
-    std::string bar, scenario_name, controller_name;
-    double rms = 0, max_error = 0, deflection = 0, cart = 0;
-    cells >> bar >> scenario_name >> bar >> controller_name >> bar >> rms >> bar >> max_error >>
-        bar >> deflection >> bar >> cart;
-    const auto scenario = pendulum::parse_scenario(scenario_name);
-    const auto kind = pendulum::parse_controller(controller_name);
-    if (!cells || !scenario || !kind) continue;  // header and separator rows
-    ++rows;
-    CAPTURE(line);
-    const pendulum::RunSummary& s = results()(*scenario, *kind);
-    // Two percent: the page was written from the demo's -O3 -march=native build.
-    CHECK(1e4 * s.rms_tracking_error == doctest::Approx(rms).epsilon(0.02));
-    CHECK(1e4 * s.max_tracking_error == doctest::Approx(max_error).epsilon(0.02));
-    CHECK(100 * s.max_deflection == doctest::Approx(deflection).epsilon(0.02));
-    CHECK(100 * s.max_cart_travel == doctest::Approx(cart).epsilon(0.02));
+  for (const char* page : {"/docs/pendulum.md", "/README.md"}) {
+    CAPTURE(page);
+    const std::string table =
+        ampc::test::region(ampc::test::read_file(root + page), "<!-- results table -->");
+    REQUIRE_FALSE(table.empty());
+    int rows = 0;
+    std::istringstream lines(table);
+    for (std::string line; std::getline(lines, line);) {
+      // | scenario | controller | rms e_r | max e_r | max deflection | max cart |
+      std::istringstream cells(line);
+      std::string bar, scenario_name, controller_name;
+      double rms = 0, max_error = 0, deflection = 0, cart = 0;
+      cells >> bar >> scenario_name >> bar >> controller_name >> bar >> rms >> bar >> max_error >>
+          bar >> deflection >> bar >> cart;
+      const auto scenario = pendulum::parse_scenario(scenario_name);
+      const auto kind = pendulum::parse_controller(controller_name);
+      if (!cells || !scenario || !kind) continue;  // header and separator rows
+      ++rows;
+      CAPTURE(line);
+      const pendulum::RunSummary& s = results()(*scenario, *kind);
+      // Two percent: the pages were written from the demo's -O3 -march=native build.
+      CHECK(1e4 * s.rms_tracking_error == doctest::Approx(rms).epsilon(0.02));
+      CHECK(1e4 * s.max_tracking_error == doctest::Approx(max_error).epsilon(0.02));
+      CHECK(100 * s.max_deflection == doctest::Approx(deflection).epsilon(0.02));
+      CHECK(100 * s.max_cart_travel == doctest::Approx(cart).epsilon(0.02));
+    }
+    CHECK(rows == 9);
   }
-  CHECK(rows == 9);
 }

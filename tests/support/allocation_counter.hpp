@@ -3,20 +3,20 @@
 // that a hot-path call allocates nothing. Include it in exactly one .cpp per test executable
 // (the replacement functions must be defined once) via AMPC_DEFINE_ALLOCATION_COUNTER.
 
-#include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 
 namespace ampc::test {
 
-inline std::atomic<long> heap_allocations{0};
+/// Allocations per thread, so that another thread's work is not blamed on the code under test.
+inline thread_local long heap_allocations = 0;
 
-/// Counts the heap allocations made while it is alive.
+/// Counts the heap allocations the calling thread makes while it is alive.
 class AllocationScope {
  public:
-  AllocationScope() noexcept : start_(heap_allocations.load()) {}
-  [[nodiscard]] long count() const noexcept { return heap_allocations.load() - start_; }
+  AllocationScope() noexcept : start_(heap_allocations) {}
+  [[nodiscard]] long count() const noexcept { return heap_allocations - start_; }
 
  private:
   long start_;

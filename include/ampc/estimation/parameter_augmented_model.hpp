@@ -13,7 +13,8 @@ namespace ampc {
 /// and its extended-state form (eq. 11–12) for estimating θ with an
 /// `UnscentedKalmanFilter`: \f$x_e = [x; \theta]\f$,
 /// \f$f(x_e, u) = [A(\theta) x + B(\theta) u;\ \theta]\f$ (constant parameters; their
-/// random-walk noise is the θ block of the filter's Q), \f$h(x_e, u) = C x + D u\f$.
+/// random-walk noise is the θ block of the filter's Q; optionally decaying towards 0, see
+/// `set_parameter_leakage`), \f$h(x_e, u) = C x + D u\f$.
 /// The structure matrices \f$A_i, B_i\f$ are constant; the paper's eq. 10 choice is
 /// `make_acceleration_parameter_model`. The current \f$A(\hat\theta), B(\hat\theta)\f$ go to
 /// the adaptive MPC through `system`.
@@ -54,6 +55,23 @@ class ParameterAugmentedModel {
     return true;
   }
 
+  /// Lets θ decay towards 0, the nominal model, between samples:
+  /// \f$\theta_{k+1} = (1 - \sigma)\,\theta_k\f$ (plus the filter's random walk) instead of
+  /// eq. 11's constant parameters — a first-order Gauss–Markov parameter model, the
+  /// "leakage" (σ-modification) of adaptive control. Without excitation θ then cannot drift
+  /// without bound and its variance settles at \f$q_\theta / (1 - (1 - \sigma)^2)\f$ instead
+  /// of growing by \f$q_\theta\f$ per sample. Set it before taking `process()`.
+  /// @param sigma leakage per sample, 0 ≤ σ < 1 (0, the default, is eq. 11; Δt/σ is the
+  ///              time constant of the decay)
+  /// @return false (nothing changes) unless 0 ≤ σ < 1
+  [[nodiscard]] bool set_parameter_leakage(Scalar sigma) noexcept {
+    if (!(sigma >= Scalar(0) && sigma < Scalar(1))) return false;
+    leakage_ = sigma;
+    return true;
+  }
+  /// The leakage σ per sample (0: eq. 11's constant parameters).
+  [[nodiscard]] Scalar parameter_leakage() const noexcept { return leakage_; }
+
   /// Replaces the nominal model (the structure is kept).
   void set_nominal(const Nominal& nominal) noexcept { nominal_ = nominal; }
   /// The nominal model (θ = 0).
@@ -89,7 +107,8 @@ class ParameterAugmentedModel {
   }
 
   /// Extended-state transition (eq. 11 without noise):
-  /// \f$[x; \theta] \mapsto [A(\theta) x + B(\theta) u;\ \theta]\f$.
+  /// \f$[x; \theta] \mapsto [A(\theta) x + B(\theta) u;\ (1 - \sigma)\,\theta]\f$, σ the
+  /// leakage (0 unless `set_parameter_leakage`).
   /// @param xe Nx + Np extended state, @param u Nu input
   [[nodiscard]] AugmentedVector next_state(const AugmentedVector& xe,
                                            const InputVector& u) const noexcept {
@@ -105,7 +124,7 @@ class ParameterAugmentedModel {
     AugmentedVector next;
     next.template head<Nx>() =
         nominal_.A * x + nominal_.B * u + a_structure_ * theta_x + b_structure_ * theta_u;
-    next.template tail<Np>() = xe.template tail<Np>();
+    next.template tail<Np>() = (Scalar(1) - leakage_) * xe.template tail<Np>();
     return next;
   }
   /// Measurement of the extended state (eq. 12 without noise): \f$y = [C\ 0] x_e + D u\f$.
@@ -147,6 +166,7 @@ class ParameterAugmentedModel {
 
  private:
   Nominal nominal_{};
+  Scalar leakage_ = Scalar(0);
   Matrix<Nx, Nx * Np, Scalar> a_structure_ = Matrix<Nx, Nx * Np, Scalar>::Zero();
   Matrix<Nx, Nu * Np, Scalar> b_structure_ = Matrix<Nx, Nu * Np, Scalar>::Zero();
 };
