@@ -10,3 +10,8 @@
 #include <ampc/monitor/monitor.hpp>
 #include <ampc/mpc/mpc.hpp>
 #include <ampc/qp/qp.hpp>
+
+/// @namespace ampc
+/// The library: models and discretization (core), the QP solver, the MPC controllers, the
+/// estimators, PD/PID control and cycle monitoring. Submodules with their own namespace:
+/// ampc::fuzzy (uncertainty analysis) and ampc::sim (simulation).

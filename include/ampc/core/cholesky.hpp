@@ -23,7 +23,7 @@ class Cholesky {
   static_assert(N >= 1, "Cholesky: the matrix needs at least one row");
 
  public:
-  using MatrixType = Matrix<N, N, Scalar>;
+  using MatrixType = Matrix<N, N, Scalar>;  ///< the N×N matrix m (and the factor L)
 
   /// No factor yet (ok() is false).
   Cholesky() noexcept = default;

@@ -2,8 +2,8 @@
 /// @file
 /// LU factorization with partial pivoting, \f$P m = L U\f$, of a small fixed-size square matrix,
 /// for setup-time linear solves with a non-symmetric matrix (the Riccati doubling iteration).
-/// Unblocked loops for the same reason as @ref ampc::Cholesky: Eigen's blocked LU instantiates
-/// its general matrix-product kernels for every size, which dominates compile times.
+/// Unblocked loops for the same reason as @ref ampc::Cholesky (Eigen's blocked LU instantiates
+/// its general matrix-product kernels for every size, which dominates compile times).
 
 #include <ampc/core/types.hpp>
 
@@ -20,7 +20,7 @@ class PartialPivotLu {
   static_assert(N >= 1, "PartialPivotLu: the matrix needs at least one row");
 
  public:
-  using MatrixType = Matrix<N, N, Scalar>;
+  using MatrixType = Matrix<N, N, Scalar>;  ///< the N×N matrix m
 
   /// Factorizes @p m (see compute()).
   explicit PartialPivotLu(const MatrixType& m) noexcept { compute(m); }

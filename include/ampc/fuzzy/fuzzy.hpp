@@ -12,3 +12,7 @@
 #include <ampc/fuzzy/transformation_method.hpp>
 #include <ampc/fuzzy/transformation_samples.hpp>
 #include <ampc/fuzzy/triangular_fuzzy_number.hpp>
+
+/// @namespace ampc::fuzzy
+/// Fuzzy arithmetic: fuzzy numbers (triangular ones, eq. 18), Hanss' transformation method and
+/// its influence measures.

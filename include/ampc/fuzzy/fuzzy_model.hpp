@@ -44,11 +44,11 @@ concept ModelOutput =
 
 /// A model the transformation method can evaluate.
 ///
-/// | expression   | type                   | meaning                                           |
-/// |--------------|------------------------|---------------------------------------------------|
-/// | `model(p)`   | a @ref ModelOutput     | output for the parameter values `p` (a            |
-/// |              |                        | `std::span<const Scalar>` of length n, in the     |
-/// |              |                        | order the parameters were given)                  |
+/// | expression   | type                             | meaning                                 |
+/// |--------------|----------------------------------|-----------------------------------------|
+/// | `model(p)`   | an @ref ampc::fuzzy::ModelOutput | output for the parameter values `p` (a  |
+/// |              |                                  | `std::span<const Scalar>` of length n,  |
+/// |              |                                  | in the order the parameters were given) |
 ///
 /// `model` is called through a `const` reference from several threads at once, so it must not
 /// modify shared state (build each simulation's state inside the call). Every call must return

@@ -38,7 +38,7 @@ template <typename Scalar>
 template <typename Scalar = double>
 class FuzzyNumber {
  public:
-  using scalar_type = Scalar;
+  using scalar_type = Scalar;  ///< floating-point type of the cut end points
 
   /// No cuts; status TooFewCuts.
   FuzzyNumber() noexcept = default;
@@ -59,6 +59,7 @@ class FuzzyNumber {
 
   /// Success, or why the constructor rejected its cuts.
   [[nodiscard]] FuzzyStatus status() const noexcept { return status_; }
+  /// True when @ref status() is FuzzyStatus::Success.
   [[nodiscard]] explicit operator bool() const noexcept { return status_ == FuzzyStatus::Success; }
 
   /// Number of levels m (cuts().size() − 1); 0 when invalid.

@@ -23,7 +23,7 @@ namespace ampc::fuzzy {
 /// | `p.status()`     | `FuzzyStatus`                         | Success when `p` is valid      |
 /// | `p.alpha_cut(mu)`| `FuzzyResult<Interval<S>>`            | α-cut at level μ ∈ [0, 1]      |
 ///
-/// Models: @ref TriangularFuzzyNumber, @ref FuzzyNumber.
+/// Models: @ref ampc::fuzzy::TriangularFuzzyNumber, @ref ampc::fuzzy::FuzzyNumber.
 template <typename P>
 concept FuzzyParameter = std::floating_point<typename P::scalar_type> &&
     requires(const P& p, typename P::scalar_type mu) {

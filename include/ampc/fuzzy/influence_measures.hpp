@@ -42,7 +42,9 @@ namespace ampc::fuzzy {
 /// flagged by the statuses; nothing is NaN.
 template <typename Scalar = double>
 struct InfluenceMeasures {
+  /// m × n table, entry (j, i) for level j and parameter i.
   using Table = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  /// n-vector, entry i for parameter i.
   using PerParameter = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
   /// Success, NotAnalysed (the transformation failed) or InvalidOutputIndex; nothing below is
@@ -70,13 +72,14 @@ struct InfluenceMeasures {
   /// Success or ZeroInfluence.
   FuzzyStatus shares_status = FuzzyStatus::Success;
 
+  /// True when @ref status is FuzzyStatus::Success.
   [[nodiscard]] explicit operator bool() const noexcept { return status == FuzzyStatus::Success; }
 };
 
 /// Influence measures of output element @p output of a successful transformation (both forms;
 /// for the general form the lines run through the interior grid too, so κ sees non-monotone
 /// dependence that the end values miss).
-/// @param result a Success result of @ref transformation_method
+/// @param result a Success result of @ref ampc::fuzzy::transformation_method
 /// @param output output element index, < result.outputs.size()
 template <typename Scalar>
 [[nodiscard]] InfluenceMeasures<Scalar> influence_measures(

@@ -10,8 +10,8 @@ namespace ampc::fuzzy {
 /// lower ≤ upper; a degenerate one (lower == upper) is a crisp value.
 template <typename Scalar = double>
 struct Interval {
-  Scalar lower{};
-  Scalar upper{};
+  Scalar lower{};  ///< lower end point (inclusive)
+  Scalar upper{};  ///< upper end point (inclusive)
 
   /// upper − lower.
   [[nodiscard]] constexpr Scalar width() const noexcept { return upper - lower; }
@@ -27,6 +27,7 @@ struct Interval {
   [[nodiscard]] constexpr bool contains(const Interval& inner) const noexcept {
     return lower <= inner.lower && inner.upper <= upper;
   }
+  /// Equal end points (memberwise comparison).
   friend constexpr bool operator==(const Interval&, const Interval&) = default;
 };
 

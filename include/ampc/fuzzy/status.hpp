@@ -33,7 +33,7 @@ enum class FuzzyStatus {
                        ///< that cancel), so no share can be formed
 };
 
-/// Human-readable name of a @ref FuzzyStatus.
+/// Human-readable name of a @ref ampc::fuzzy::FuzzyStatus.
 [[nodiscard]] constexpr const char* to_string(FuzzyStatus s) noexcept {
   switch (s) {
     case FuzzyStatus::Success:
@@ -88,8 +88,11 @@ enum class FuzzyStatus {
 /// its default (finite, never NaN); check @ref status or `operator bool`.
 template <typename T>
 struct FuzzyResult {
+  /// Success, or why the call failed.
   FuzzyStatus status = FuzzyStatus::Success;
+  /// The result; meaningful only when @ref status is Success.
   T value{};
+  /// True when @ref status is FuzzyStatus::Success.
   [[nodiscard]] explicit operator bool() const noexcept { return status == FuzzyStatus::Success; }
 };
 

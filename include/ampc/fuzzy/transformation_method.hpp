@@ -38,11 +38,13 @@ struct TransformationOptions {
   std::size_t max_evaluations = 10'000'000;
 };
 
-/// Result of @ref transformation_method.
+/// Result of @ref ampc::fuzzy::transformation_method.
 template <typename Scalar = double>
 struct TransformationResult {
+  /// "No index": the value of @ref failed_index when no parameter or grid point failed.
   static constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
 
+  /// Success, or the first problem found (see @ref ampc::fuzzy::transformation_method).
   FuzzyStatus status = FuzzyStatus::Success;
   /// One fuzzy number per output element (K of them; a time series becomes a fuzzy-valued time
   /// series), each with m + 1 cuts at μ_j = j/m. Empty unless status is Success.
@@ -56,9 +58,10 @@ struct TransformationResult {
   std::size_t failed_index = npos;
   /// Model failures: the parameter values at that grid point (else empty).
   std::vector<Scalar> failed_point;
-  /// The grid and every evaluation; the input of @ref influence_measures.
+  /// The grid and every evaluation; the input of @ref ampc::fuzzy::influence_measures.
   TransformationSamples<Scalar> samples;
 
+  /// True when @ref status is FuzzyStatus::Success.
   [[nodiscard]] explicit operator bool() const noexcept { return status == FuzzyStatus::Success; }
 };
 
@@ -138,12 +141,13 @@ requires FuzzyParameter<std::ranges::range_value_t<Params>>
 /// thread count. Throws nothing but std::bad_alloc when memory runs out; the model's
 /// exceptions are caught and reported (ModelException).
 ///
-/// @param params  n ≥ 1 @ref FuzzyParameter s (e.g. `std::vector<TriangularFuzzyNumber<>>`),
-///                in the order the model receives their values
+/// @param params  n ≥ 1 parameters satisfying @ref ampc::fuzzy::FuzzyParameter
+///                (e.g. `std::vector<TriangularFuzzyNumber<>>`), in the order the model
+///                receives their values
 /// @param levels  m ≥ 1 α-levels above μ = 0 (the result has m + 1 cuts)
-/// @param model   a @ref FuzzyModel: `model(std::span<const Scalar> p)` returns a scalar, an
-///                Eigen vector or a sequence of K numbers (e.g. a simulated time series); it is
-///                called from several threads at once
+/// @param model   a @ref ampc::fuzzy::FuzzyModel; `model(std::span<const Scalar> p)` returns
+///                a scalar, an Eigen vector or a sequence of K numbers (e.g. a simulated time
+///                series); it is called from several threads at once
 /// @param form    Reduced (monotone models) or General (any model)
 /// @param options threads, progress callback, evaluation limit
 /// @return status Success and K output fuzzy numbers, or the first problem found:

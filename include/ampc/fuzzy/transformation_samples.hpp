@@ -22,7 +22,7 @@ enum class TransformationForm {
   General,
 };
 
-/// Human-readable name of a @ref TransformationForm.
+/// Human-readable name of a @ref ampc::fuzzy::TransformationForm.
 [[nodiscard]] constexpr const char* to_string(TransformationForm form) noexcept {
   return form == TransformationForm::Reduced ? "Reduced" : "General";
 }
@@ -34,8 +34,9 @@ enum class TransformationForm {
 /// those coordinate indices, so the numbering does not depend on the thread count.
 template <typename Scalar = double>
 struct TransformationSamples {
-  using OutputMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using OutputMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;  ///< K × N
 
+  /// The grid form the transformation used (Reduced or General).
   TransformationForm form = TransformationForm::Reduced;
   /// m, the number of α-levels above μ = 0.
   std::size_t levels = 0;
@@ -54,10 +55,13 @@ struct TransformationSamples {
   /// K × N: column p is the model output at point p.
   OutputMatrix outputs;
 
+  /// n, the number of parameters.
   [[nodiscard]] std::size_t num_parameters() const noexcept { return parameters.size(); }
+  /// N, the number of distinct grid points (= model evaluations).
   [[nodiscard]] std::size_t num_points() const noexcept {
     return parameters.empty() ? 0 : point_coordinates.size() / parameters.size();
   }
+  /// K, the number of output elements (rows of @ref outputs).
   [[nodiscard]] std::size_t num_outputs() const noexcept {
     return static_cast<std::size_t>(outputs.rows());
   }

@@ -14,7 +14,7 @@ namespace ampc::fuzzy {
 /// confused with the α-cut level): the number ⟨p̂ − s|p̂|, p̂, p̂ + s|p̂|⟩. `Spread{1.0}` is ±100 %.
 template <typename Scalar = double>
 struct Spread {
-  Scalar relative{};
+  Scalar relative{};  ///< s, in (0, 1] for a valid number (1 = ±100 %)
 };
 /// `Spread{1.0}` deduces Spread<double> (explicit: clang < 17 has no aggregate deduction).
 template <typename Scalar>
@@ -34,7 +34,7 @@ Spread(Scalar) -> Spread<Scalar>;
 template <typename Scalar = double>
 class TriangularFuzzyNumber {
  public:
-  using scalar_type = Scalar;
+  using scalar_type = Scalar;  ///< floating-point type of l, p and r
 
   /// The crisp number 0.
   constexpr TriangularFuzzyNumber() noexcept = default;
@@ -73,11 +73,15 @@ class TriangularFuzzyNumber {
     }
   }
 
+  /// l, the left end of the support (0 when invalid).
   [[nodiscard]] Scalar left() const noexcept { return left_; }
+  /// p, the peak, where μ = 1 (0 when invalid).
   [[nodiscard]] Scalar peak() const noexcept { return peak_; }
+  /// r, the right end of the support (0 when invalid).
   [[nodiscard]] Scalar right() const noexcept { return right_; }
   /// Success, or why the constructor rejected its arguments.
   [[nodiscard]] FuzzyStatus status() const noexcept { return status_; }
+  /// True when @ref status() is FuzzyStatus::Success.
   [[nodiscard]] explicit operator bool() const noexcept { return status_ == FuzzyStatus::Success; }
 
   /// μ(x) ∈ [0, 1]; 0 outside the open support and for NaN (NaN belongs to no set).
@@ -106,8 +110,10 @@ class TriangularFuzzyNumber {
   FuzzyStatus status_ = FuzzyStatus::Success;
 };
 
+/// `TriangularFuzzyNumber(l, p, r)` deduces the scalar type from the three points.
 template <typename Scalar>
 TriangularFuzzyNumber(Scalar, Scalar, Scalar) -> TriangularFuzzyNumber<Scalar>;
+/// `TriangularFuzzyNumber(nominal, Spread{s})` (eq. 18) deduces the scalar type from p̂.
 template <typename Scalar>
 TriangularFuzzyNumber(Scalar, Spread<Scalar>) -> TriangularFuzzyNumber<Scalar>;
 

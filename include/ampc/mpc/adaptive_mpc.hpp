@@ -43,7 +43,9 @@ class AdaptiveMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>
   explicit AdaptiveMpc(const QpSettings<Scalar>& settings) noexcept : Base(settings) {}
 
   /// Validates the tuning and builds the prediction and H for the nominal model (θ = 0).
-  /// @param model nominal model of eq. 4–5; its C and D are used by every step (eq. 9)
+  /// @param model  nominal model of eq. 4–5; its C and D are used by every step (eq. 9)
+  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, soft output limits
+  ///               (used only with Pc > 0) and the output window
   /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const Tuning& tuning) noexcept {
     return Base::configure_model(model, Matrix<Nx, 0, Scalar>(), tuning);

@@ -87,7 +87,7 @@ void condensed_hessian(const Prediction<Nx, Nu, Ny, Nd, P, M, Scalar>& predictio
 /// off small stacks.
 template <int Nx, int Nu, int Ny, int Nd, int P, int M, typename Scalar = double>
 struct CondensedLinearTerm {
-  static constexpr int num_moves = Nu * M;
+  static constexpr int num_moves = Nu * M;  ///< Nu·M, the length of ΔU (columns of each block)
   Matrix<Nx, num_moves, Scalar> Fx = Matrix<Nx, num_moves, Scalar>::Zero();  ///< acts on x_k
   Matrix<Ny * P, num_moves, Scalar> Fy = Matrix<Ny * P, num_moves, Scalar>::Zero();  ///< on Y_d
   Matrix<Nu, num_moves, Scalar> Fu = Matrix<Nu, num_moves, Scalar>::Zero();          ///< on u_{k-1}

@@ -41,7 +41,9 @@ class LinearMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar> {
   explicit LinearMpc(const QpSettings<Scalar>& settings) noexcept : Base(settings) {}
 
   /// Validates the tuning, builds the prediction matrices and H, and factorizes H.
-  /// @param model discrete model of eq. 4–5 (dt is not used)
+  /// @param model  discrete model of eq. 4–5 (dt is not used)
+  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, soft output limits
+  ///               (used only with Pc > 0) and the output window
   /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const Tuning& tuning) noexcept {
     return Base::configure_model(model, Matrix<Nx, 0, Scalar>(), tuning);

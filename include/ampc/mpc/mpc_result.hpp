@@ -52,6 +52,7 @@ enum class MpcStatus {
 /// @tparam Nu inputs, @tparam Ny outputs, @tparam P prediction, @tparam M control horizon
 template <int Nu, int Ny, int P, int M, typename Scalar = double>
 struct MpcResult {
+  /// Success, or why the step failed (then @ref u is the safe input described above).
   MpcStatus status = MpcStatus::NotConfigured;
   /// Status of the QP; InvalidInput when the step was rejected before the QP was called.
   QpStatus qp_status = QpStatus::InvalidInput;

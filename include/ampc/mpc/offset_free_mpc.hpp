@@ -28,7 +28,7 @@ class OffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scal
   using Base = detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scalar>;
 
  public:
-  static constexpr int num_disturbances = Nd;
+  static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
   using typename Base::DisturbanceMatrix;
   using typename Base::DisturbanceVector;
   using typename Base::InputVector;
@@ -44,8 +44,10 @@ class OffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scal
   explicit OffsetFreeMpc(const QpSettings<Scalar>& settings) noexcept : Base(settings) {}
 
   /// Validates the tuning, builds Ψ, Γ, Θ, Ξ and H, and factorizes H.
-  /// @param model discrete model of eq. 13–14 without the disturbance term
-  /// @param E     disturbance input matrix of eq. 13 (Nx×Nd); E = B models input disturbances
+  /// @param model  discrete model of eq. 13–14 without the disturbance term
+  /// @param E      disturbance input matrix of eq. 13 (Nx×Nd); E = B models input disturbances
+  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, soft output limits
+  ///               (used only with Pc > 0) and the output window
   /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const DisturbanceMatrix& E,
                                     const Tuning& tuning) noexcept {

@@ -53,29 +53,30 @@ class Prediction {
   static_assert(P >= 1 && M >= 1 && M <= P, "Prediction: need 1 <= M <= P");
 
  public:
-  static constexpr int num_states = Nx;
-  static constexpr int num_inputs = Nu;
-  static constexpr int num_outputs = Ny;
-  static constexpr int num_disturbances = Nd;
-  static constexpr int prediction_horizon = P;
-  static constexpr int control_horizon = M;
-  static constexpr int num_moves = Nu * M;      ///< length of ΔU
-  static constexpr int num_predicted = Ny * P;  ///< length of Y and Y_d
-  using scalar_type = Scalar;
-  using StateVector = Vector<Nx, Scalar>;
-  using InputVector = Vector<Nu, Scalar>;
-  using DisturbanceVector = Vector<Nd, Scalar>;
-  using MoveVector = Vector<num_moves, Scalar>;
-  using OutputSequence = Vector<num_predicted, Scalar>;
-  using StateMatrix = Matrix<Nx, Nx, Scalar>;
-  using InputMatrix = Matrix<Nx, Nu, Scalar>;
-  using OutputMatrix = Matrix<Ny, Nx, Scalar>;
-  using FeedthroughMatrix = Matrix<Ny, Nu, Scalar>;
-  using DisturbanceMatrix = Matrix<Nx, Nd, Scalar>;
-  using PsiMatrix = Matrix<num_predicted, Nx, Scalar>;
-  using GammaMatrix = Matrix<num_predicted, Nu, Scalar>;
-  using XiMatrix = Matrix<num_predicted, Nd, Scalar>;
-  using ThetaMatrix = Matrix<num_predicted, num_moves, Scalar>;
+  static constexpr int num_states = Nx;                   ///< Nx
+  static constexpr int num_inputs = Nu;                   ///< Nu
+  static constexpr int num_outputs = Ny;                  ///< Ny
+  static constexpr int num_disturbances = Nd;             ///< Nd (0: no disturbance term)
+  static constexpr int prediction_horizon = P;            ///< P
+  static constexpr int control_horizon = M;               ///< M
+  static constexpr int num_moves = Nu * M;                ///< length of ΔU
+  static constexpr int num_predicted = Ny * P;            ///< length of Y and Y_d
+  using scalar_type = Scalar;                             ///< floating-point type
+  using StateVector = Vector<Nx, Scalar>;                 ///< a state, e.g. x_k (Nx)
+  using InputVector = Vector<Nu, Scalar>;                 ///< an input, e.g. u_{k-1} (Nu)
+  using DisturbanceVector = Vector<Nd, Scalar>;           ///< d (Nd)
+  using MoveVector = Vector<num_moves, Scalar>;           ///< ΔU (Nu·M)
+  using OutputSequence = Vector<num_predicted, Scalar>;   ///< Y or Y_d (P·Ny, stacked per step)
+  using StateMatrix = Matrix<Nx, Nx, Scalar>;             ///< A (Nx×Nx)
+  using InputMatrix = Matrix<Nx, Nu, Scalar>;             ///< B (Nx×Nu)
+  using OutputMatrix = Matrix<Ny, Nx, Scalar>;            ///< C (Ny×Nx)
+  using FeedthroughMatrix = Matrix<Ny, Nu, Scalar>;       ///< D (Ny×Nu)
+  using DisturbanceMatrix = Matrix<Nx, Nd, Scalar>;       ///< E (Nx×Nd)
+  using PsiMatrix = Matrix<num_predicted, Nx, Scalar>;    ///< Ψ (P·Ny × Nx)
+  using GammaMatrix = Matrix<num_predicted, Nu, Scalar>;  ///< Γ (P·Ny × Nu)
+  using XiMatrix = Matrix<num_predicted, Nd, Scalar>;     ///< Ξ (P·Ny × Nd)
+  using ThetaMatrix = Matrix<num_predicted, num_moves, Scalar>;  ///< Θ (P·Ny × Nu·M)
+  /// \f$[S_0; S_1; \dots; S_P]\f$ ((P+1)·Ny × Nu), the stored step-response coefficients.
   using StepResponseStack = Matrix<(P + 1) * Ny, Nu, Scalar>;
 
   /// Builds Ψ, the coefficients \f$S_0 \dots S_{P-1+s}\f$ and Ξ by the Markov recursion
@@ -83,6 +84,7 @@ class Prediction {
   /// P+s steps of one Ny×Nx by Nx×(Nx+Nu+Nd) product each, no matrix powers.
   /// Allocation-free; used in the adaptive MPC's hot path.
   /// @param A Nx×Nx, @param B Nx×Nu, @param C Ny×Nx, @param D Ny×Nu, @param E Nx×Nd
+  /// @param window which P outputs Y holds (sets the offset s: 0 for CurrentStep, 1 for NextStep)
   /// @return ModelStatus::NonFiniteModel if an input holds NaN/Inf or the prediction
   ///         overflowed (the stored matrices are then not meaningful), else Success.
   [[nodiscard]] ModelStatus build(const StateMatrix& A, const InputMatrix& B, const OutputMatrix& C,

@@ -46,14 +46,14 @@ class ActiveSetSolver {
   static_assert(Nc >= 0, "ActiveSetSolver: the number of rows cannot be negative");
 
  public:
-  static constexpr int num_variables = Nv;
-  static constexpr int num_constraints = Nc;
-  using scalar_type = Scalar;
-  using Problem = QpProblem<Nv, Nc, Scalar>;
-  using Result = QpResult<Nv, Nc, Scalar>;
-  using Settings = QpSettings<Scalar>;
-  using VariableVector = Vector<Nv, Scalar>;
-  using HessianMatrix = Matrix<Nv, Nv, Scalar>;
+  static constexpr int num_variables = Nv;       ///< Nv
+  static constexpr int num_constraints = Nc;     ///< Nc, general rows (bounds not counted)
+  using scalar_type = Scalar;                    ///< floating-point type
+  using Problem = QpProblem<Nv, Nc, Scalar>;     ///< the QP this solver accepts
+  using Result = QpResult<Nv, Nc, Scalar>;       ///< what solve() and resolve() return
+  using Settings = QpSettings<Scalar>;           ///< iteration limit and tolerances
+  using VariableVector = Vector<Nv, Scalar>;     ///< a vector over the variables (Nv)
+  using HessianMatrix = Matrix<Nv, Nv, Scalar>;  ///< H (Nv×Nv)
 
   /// Default settings; no Hessian yet (resolve() returns InvalidInput until one is set).
   ActiveSetSolver() noexcept = default;

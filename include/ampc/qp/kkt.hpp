@@ -11,7 +11,7 @@
 namespace ampc {
 
 /// The four parts of the KKT conditions of @ref QpProblem at a @ref QpResult, each as an
-/// absolute ∞-norm (sign convention of @ref QpResult: \f$Hx + g = A^T\lambda_A + \lambda_b\f$).
+/// absolute ∞-norm (sign convention of @ref QpResult, \f$Hx + g = A^T\lambda_A + \lambda_b\f$).
 template <typename Scalar>
 struct KktResiduals {
   Scalar stationarity = Scalar(0);  ///< \f$\|Hx + g - A^T\lambda_A - \lambda_b\|_\infty\f$

@@ -19,9 +19,9 @@ template <int Nv, int Nc, typename Scalar = double>
 struct QpProblem {
   static_assert(Nv >= 1, "QpProblem: at least one variable");
   static_assert(Nc >= 0, "QpProblem: the number of rows cannot be negative");
-  static constexpr int num_variables = Nv;
-  static constexpr int num_constraints = Nc;
-  using scalar_type = Scalar;
+  static constexpr int num_variables = Nv;    ///< Nv
+  static constexpr int num_constraints = Nc;  ///< Nc, general rows of A (bounds not counted)
+  using scalar_type = Scalar;                 ///< floating-point type
 
   Matrix<Nv, Nv, Scalar> H =
       Matrix<Nv, Nv, Scalar>::Identity();             ///< Nv×Nv, symmetric positive definite

@@ -7,3 +7,7 @@
 #include <ampc/sim/signals.hpp>
 #include <ampc/sim/sim_status.hpp>
 #include <ampc/sim/zoh_plant.hpp>
+
+/// @namespace ampc::sim
+/// Simulation: a zero-order-hold sampled plant integrated with Boost.Odeint, the paper's test
+/// signals (e.g. the force pulse, eq. 19) and running statistics.
