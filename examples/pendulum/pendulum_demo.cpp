@@ -7,6 +7,7 @@
 #include <pendulum/controllers.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -25,8 +26,8 @@ constexpr const char* usage =
     "  --scenario         experiment (default all)\n"
     "  --controller       outer-loop controller (default all)\n"
     "  --duration         simulated seconds per run, > 0 (default 10)\n"
-    "  --pulse-amplitude  p1 of eq. 19 in N (default 5)\n"
-    "  --added-mass       m_a of Fig. 7 in kg, >= 0 (default 1)\n"
+    "  --pulse-amplitude  p1 of eq. 19 in N, |p1| <= 100 (default 5)\n"
+    "  --added-mass       m_a of Fig. 7 in kg, 0 < m_a <= 10 (default 1)\n"
     "  --friction         belt friction in the plant (default on)\n"
     "  --seed             encoder-noise seed (default 1)\n"
     "  --out              directory for the CSV files (default pendulum_results)\n";
@@ -86,11 +87,11 @@ std::optional<Options> parse(int argc, char** argv) {
       if (ok) options.settings.duration = *v;
     } else if (flag == "--pulse-amplitude") {
       const auto v = parse_number(value);
-      ok = v.has_value();
+      ok = v && std::abs(*v) <= 100;  // 20× the paper's pulse; beyond, the model's range ends
       if (ok) options.settings.pulse_amplitude = *v;
     } else if (flag == "--added-mass") {
       const auto v = parse_number(value);
-      ok = v && *v >= 0;
+      ok = v && *v > 0 && *v <= 10;  // 0: the mass matrix is singular (run the circle instead)
       if (ok) options.settings.added_mass = *v;
     } else if (flag == "--friction") {
       ok = value == "on" || value == "off";
@@ -191,7 +192,14 @@ int main(int argc, char** argv) {
                   s.max_cart_travel * 100, s.cycle_mean_us, s.cycle_p99_us, s.cycle_max_us,
                   s.max_qp_iterations, s.unsolved_cycles,
                   s.plant_status == ampc::sim::SimStatus::Success ? "" : "  (plant failed)");
-      if (s.plant_status != ampc::sim::SimStatus::Success) ++failures;
+      if (s.plant_status != ampc::sim::SimStatus::Success) {
+        std::fprintf(
+            stderr,
+            "pendulum_demo: %s with %s: the plant integration stopped with %s after %d samples\n",
+            pendulum::to_string(scenario), pendulum::to_string(kind),
+            ampc::sim::to_string(s.plant_status), s.samples);
+        ++failures;
+      }
       const auto path = out / (std::string(pendulum::to_string(scenario)) + "_" +
                                pendulum::to_string(kind) + ".csv");
       if (!write_csv(path, result)) {

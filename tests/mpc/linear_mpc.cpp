@@ -212,6 +212,43 @@ TEST_CASE("LinearMpc: failure policy gives the clipped previous input, never NaN
   CHECK(static_cast<bool>(r5));
 }
 
+TEST_CASE("LinearMpc: a pinned input (u_min = u_max) and denormal or tiny data are solved") {
+  using Mpc = ampc::LinearMpc<3, 2, 2, 10, 3>;
+  const auto sys =
+      ampc::test::to_fixed<3, 2, 2, double>(ampc::test::random_model(3, 2, 2, 0, 0.9, 11u));
+  const auto mpc = std::make_unique<Mpc>();
+  Mpc::Tuning tuning;
+  tuning.input_limits.u_min << 0.25, -1;  // u₁ pinned at 0.25: an equality in every step
+  tuning.input_limits.u_max << 0.25, 1;
+  REQUIRE(mpc->configure(sys, tuning) == MpcStatus::Success);
+  const Mpc::OutputSequence y_ref = Mpc::OutputSequence::Ones();
+  Mpc::InputVector u = Mpc::InputVector::Zero();
+  Mpc::StateVector x = Mpc::StateVector::Constant(0.1);
+  for (int k = 0; k < 20; ++k) {
+    CAPTURE(k);
+    const auto& r = mpc->step(x, y_ref, u);
+    REQUIRE(r.status == MpcStatus::Success);
+    // From u₁ = 0 the first move reaches the pinned value (no Δu limit), then it stays.
+    CHECK(r.u(0) == doctest::Approx(0.25).epsilon(1e-12));
+    CHECK(std::abs(r.u(1)) <= 1.0 + 1e-12);
+    u = r.u;
+    x = sys.next_state(x, u);
+  }
+
+  // Denormal and tiny states, reference and previous input are ordinary numbers: a finite,
+  // solved step whose input is as tiny as the data (the problem is linear in them).
+  tuning.input_limits = {};
+  REQUIRE(mpc->configure(sys, tuning) == MpcStatus::Success);
+  for (const double tiny : {4.9e-324, 1e-310, 1e-200}) {
+    CAPTURE(tiny);
+    const auto& r = mpc->step(Mpc::StateVector::Constant(tiny), Mpc::OutputSequence::Constant(tiny),
+                              Mpc::InputVector::Constant(tiny));
+    CHECK(r.status == MpcStatus::Success);
+    CHECK(r.u.allFinite());
+    CHECK(r.u.cwiseAbs().maxCoeff() <= 1e6 * tiny + 1e-300);
+  }
+}
+
 TEST_CASE("LinearMpc: an iteration limit too small for the active set is reported") {
   using Mpc = ampc::LinearMpc<3, 2, 2, 10, 3>;
   const auto sys =

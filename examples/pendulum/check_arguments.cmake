@@ -1,0 +1,23 @@
+# `cmake -P` check of a command-line program's bad-input behaviour, used by the ctest cases
+# pendulum_demo_arguments and pendulum_fuzzy_arguments:
+#   every command line in BAD_ARGUMENTS (a list; the words of one command line joined by
+#   commas) must exit 2 with "usage: <NAME>" on stderr, and `--out` below a regular file must
+#   exit 1 with "cannot create the output directory".
+# Variables: PROGRAM (path), NAME, BAD_ARGUMENTS, WORK_DIR (scratch directory),
+# OUT_ARGUMENTS (the other words of the unwritable-output command line, comma-joined).
+foreach(arguments IN LISTS BAD_ARGUMENTS)
+  string(REPLACE "," ";" words "${arguments}")
+  execute_process(COMMAND ${PROGRAM} ${words} RESULT_VARIABLE code OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  if(NOT code EQUAL 2 OR NOT err MATCHES "usage: ${NAME}")
+    message(FATAL_ERROR "${NAME} ${words}: exit ${code}, expected 2 and the usage; stderr: ${err}")
+  endif()
+endforeach()
+
+file(WRITE ${WORK_DIR}/not_a_directory "")
+string(REPLACE "," ";" words "${OUT_ARGUMENTS}")
+execute_process(COMMAND ${PROGRAM} ${words} --out ${WORK_DIR}/not_a_directory/out
+                RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT code EQUAL 1 OR NOT err MATCHES "cannot create the output directory")
+  message(FATAL_ERROR "${NAME}: unwritable --out: exit ${code}, stderr: ${err}")
+endif()
