@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 
 namespace {
 
@@ -53,6 +54,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const ampc::Matrix<Nx, Nx> Q = covariance<Nx>(in, 0.3);
   const ampc::Matrix<Ny, Ny> R = covariance<Ny>(in, 0.3);
 
+  if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr) {
+    const Eigen::IOFormat full(Eigen::FullPrecision);
+    std::cerr << "A =\n"
+              << model.A.format(full) << "\nB =\n"
+              << model.B.format(full) << "\nC =\n"
+              << model.C.format(full) << "\nD =\n"
+              << model.D.format(full) << "\nQ =\n"
+              << Q.format(full) << "\nR =\n"
+              << R.format(full) << "\n";
+  }
   Filter filter;
   const EstimationStatus configured = filter.configure(model, Q, R);
   require(ampc::fuzz::is_named(to_string(configured)), "configure status named");

@@ -79,6 +79,15 @@ double condition(const ampc::Matrix<Nv, Nv>& H) {
   return eig.eigenvalues()(Nv - 1) / eig.eigenvalues()(0);
 }
 
+/// λ_min of the symmetric part of @p H (−∞ when it cannot be computed).
+template <int Nv>
+double smallest_eigenvalue(const ampc::Matrix<Nv, Nv>& H) {
+  if (!H.allFinite()) return -inf;
+  const ampc::Matrix<Nv, Nv> s = 0.5 * (H + H.transpose());
+  const Eigen::SelfAdjointEigenSolver<ampc::Matrix<Nv, Nv>> eig(s, Eigen::EigenvaluesOnly);
+  return eig.info() == Eigen::Success ? eig.eigenvalues()(0) : -inf;
+}
+
 template <typename V>
 double inf_norm(const V& v) {
   return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
@@ -187,7 +196,15 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
   if (first.status == ampc::QpStatus::Solved && reference.status == ampc::QpStatus::Solved &&
       cond <= 1e6) {
     const double scale = 1 + inf_norm(reference.x);
-    require(inf_norm(first.x - reference.x) <= 1e-5 * scale * std::max(1.0, cond * 1e-3),
+    // Two points meeting the KKT conditions to stationarity residuals r₁, r₂ lie within about
+    // (r₁ + r₂) / λ_min(H) of each other, and no solver certifies more: with gradient entries
+    // of 1e137 beside entries of 0.5 the round-off alone makes r ≈ 1e121, and the small
+    // components of x are not determined at all.
+    const double certified = (ampc::kkt_residuals(p, first).stationarity +
+                              ampc::kkt_residuals(p, reference).stationarity) /
+                             smallest_eigenvalue<Nv>(p.H);
+    require(inf_norm(first.x - reference.x) <=
+                1e-5 * scale * std::max(1.0, cond * 1e-3) + 10 * certified,
             "warm and cold starts reach the same optimum");
   }
 

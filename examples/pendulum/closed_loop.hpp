@@ -115,6 +115,16 @@ struct RunResult {
   std::vector<Sample> samples;  ///< empty unless RunConfig::record
 };
 
+/// RMS of the recorded e_r over the samples at t ≥ @p from (m²); 0 when there are none (e.g.
+/// a run without `RunConfig::record`). The summary's `rms_tracking_error` is the whole run's.
+[[nodiscard]] inline double rms_tracking_error_after(const RunResult& run, double from) {
+  ampc::sim::RunningStatistics<> window;
+  for (const Sample& s : run.samples) {
+    if (s.t >= from) window.add(s.tracking_error);
+  }
+  return window.rms();
+}
+
 /// The simulated plant of `simulate<Dof>`: the model of model.hpp under a zero-order hold.
 template <int Dof>
 using ClosedLoopPlant = ampc::sim::ZohPlant<2 * Dof, 2, Dynamics<Dof, SpherePulse>>;

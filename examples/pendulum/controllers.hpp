@@ -289,12 +289,12 @@ static_assert(OuterLoopController<DisturbanceRejectionController>);
 template <typename Use>
 [[nodiscard]] auto with_controller(ControllerKind kind, const ControllerSettings& settings,
                                    Use&& use)
-    -> std::optional<decltype(use(std::declval<NominalController&>()))> {
+    -> std::optional<std::invoke_result_t<Use&, NominalController&>> {
+  using Result = std::optional<std::invoke_result_t<Use&, NominalController&>>;
   const auto model = make_prediction_model(settings.model_parameters, outer_sample_time);
   if (!model) return std::nullopt;
   const auto& discrete = model.system.discrete;
-  const auto build_and_use =
-      [&](auto tag) -> std::optional<decltype(use(std::declval<NominalController&>()))> {
+  const auto build_and_use = [&](auto tag) -> Result {
     using Controller = typename decltype(tag)::type;
     const auto c = std::make_unique<Controller>(discrete, settings);
     if (!c->ok()) return std::nullopt;

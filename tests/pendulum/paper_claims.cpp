@@ -100,29 +100,14 @@ TEST_CASE("paper claims: within 10 s on the circle and with the added mass, mpc 
         5 * r(Scenario::AddedMass, ControllerKind::Mpc).rms_tracking_error);
 }
 
-namespace {
-
-// RMS of e_r over the samples from @p from seconds on (m²).
-double rms_after(const pendulum::RunResult& run, double from) {
-  double sum = 0;
-  int count = 0;
-  for (const pendulum::Sample& s : run.samples) {
-    if (s.t < from) continue;
-    sum += s.tracking_error * s.tracking_error;
-    ++count;
-  }
-  return count > 0 ? std::sqrt(sum / count) : 0.0;
-}
-
-}  // namespace
-
 TEST_CASE("paper claims: once adapted (after 40 s) adaptive tracks the added mass best (holds)") {
   pendulum::RunConfig config;
   config.scenario = Scenario::AddedMass;
   config.settings.duration = 60;
-  const double mpc = rms_after(pendulum::run_closed_loop(config, ControllerKind::Mpc), 40);
-  const double adaptive =
-      rms_after(pendulum::run_closed_loop(config, ControllerKind::Adaptive), 40);
+  const double mpc = pendulum::rms_tracking_error_after(
+      pendulum::run_closed_loop(config, ControllerKind::Mpc), 40);
+  const double adaptive = pendulum::rms_tracking_error_after(
+      pendulum::run_closed_loop(config, ControllerKind::Adaptive), 40);
   MESSAGE("rms e_r over 40..60 s [cm²]: mpc " << 1e4 * mpc << ", adaptive " << 1e4 * adaptive);
   // The paper's claim, once θ̂ has settled: mpc keeps its offset, adaptive removes most of it.
   CHECK(adaptive < 0.5 * mpc);

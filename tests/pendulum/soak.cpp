@@ -77,16 +77,7 @@ TEST_CASE("soak: minutes of closed loop stay finite, solved, bounded and in limi
     // θ̂ stays bounded: eq. 10's entries perturb A and B entries of size ≤ 1.
     CHECK(outputs.theta_max < 0.5);
     // Tracking does not degrade over time: the last minute is no worse than twice the RMS.
-    double late = 0;
-    int late_count = 0;
-    for (const pendulum::Sample& sample : run.samples) {
-      if (sample.t >= seconds - 60) {
-        late += sample.tracking_error * sample.tracking_error;
-        ++late_count;
-      }
-    }
-    REQUIRE(late_count > 0);
-    CHECK(std::sqrt(late / late_count) <= 2 * s.rms_tracking_error + 1e-6);
+    CHECK(pendulum::rms_tracking_error_after(run, seconds - 60) <= 2 * s.rms_tracking_error + 1e-6);
     MESSAGE(name << ": " << s.samples << " steps, rms e_r " << 1e4 * s.rms_tracking_error
                  << " cm², max |θ̂| " << outputs.theta_max << ", cycle mean " << s.cycle_mean_us
                  << " µs, p99 " << s.cycle_p99_us << " µs, max " << s.cycle_max_us << " µs");
@@ -240,15 +231,7 @@ TEST_CASE("soak: dr on the added-mass plant loses stability, its outputs stay fi
   const pendulum::RunResult run =
       pendulum::run_closed_loop(config, pendulum::ControllerKind::DisturbanceRejection);
   const pendulum::RunSummary& s = run.summary;
-  double late = 0;
-  int late_count = 0;
-  for (const pendulum::Sample& sample : run.samples) {
-    if (sample.t < 40) continue;
-    late += sample.tracking_error * sample.tracking_error;
-    ++late_count;
-  }
-  REQUIRE(late_count > 0);
-  const double late_rms = std::sqrt(late / late_count);
+  const double late_rms = pendulum::rms_tracking_error_after(run, 40);
   MESSAGE("dr, added mass: plant " << std::string(ampc::sim::to_string(s.plant_status)) << " after "
                                    << s.samples << " samples, rms e_r over 40..60 s "
                                    << 1e4 * late_rms << " cm², max cart " << s.max_cart_travel);

@@ -94,8 +94,9 @@ class KalmanFilter {
   /// P becomes the steady-state a-priori covariance. Needs (A, C) detectable and
   /// (A, Q^{1/2}) stabilizable.
   /// @param max_iterations bound on the doubling steps of `solve_dare`
-  /// @return Success, NotConfigured, NotConverged or InnovationNotPositiveDefinite (the mode
-  ///         then stays as it was)
+  /// @return Success, NotConfigured, NotConverged, InnovationNotPositiveDefinite, or
+  ///         CovarianceNotPositiveDefinite when round-off (e.g. a Q spanning 1e127 to 0.1) left
+  ///         the DARE solution or its posterior indefinite (the mode then stays as it was)
   [[nodiscard]] EstimationStatus use_steady_state_gain(int max_iterations = 100) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     const auto dare = solve_dare<Nx, Ny, Scalar>(model_.A.transpose(), model_.C.transpose(), q_, r_,
@@ -106,9 +107,15 @@ class KalmanFilter {
     detail::symmetrize(s);
     const Cholesky<Ny, Scalar> llt(s);
     if (!llt.ok()) return EstimationStatus::InnovationNotPositiveDefinite;
+    // Every P the filter hands out passes the same test, the constant ones included.
+    const GainMatrix gain = llt.solve(cp).transpose();
+    const StateCovariance posterior = joseph(dare.X, gain);
+    if (!detail::is_acceptable_covariance(dare.X) || !detail::is_acceptable_covariance(posterior)) {
+      return EstimationStatus::CovarianceNotPositiveDefinite;
+    }
     steady_.prior = dare.X;
-    steady_.gain = llt.solve(cp).transpose();
-    steady_.posterior = joseph(dare.X, steady_.gain);
+    steady_.gain = gain;
+    steady_.posterior = posterior;
     steady_.s = s;
     steady_.s_llt = llt;
     mode_ = KalmanGainMode::SteadyState;
