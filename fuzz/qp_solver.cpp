@@ -135,10 +135,13 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   const double tol = settings.primal_tolerance;
   const double eps = std::numeric_limits<double>::epsilon();
   // Every entry of a computed x carries an error of order ε‖x‖∞, which a row turns into a
-  // residual of up to ‖a‖₁·ε‖x‖∞ (large when a huge coefficient meets a tiny entry of x).
+  // residual of up to ‖a‖₁·ε‖x‖∞ (large when a huge coefficient meets a tiny entry of x). The
+  // solver's guarantee for the sides it holds active is 4·Nv·ε·‖a‖₁‖x‖∞ (docs/qp.md); a bound
+  // is a side with ‖a‖₁ = 1 (an active bound of 5 next to a fixed variable of 4.8e119 may
+  // read −2.7e104).
   const double x_scale = inf_norm(r.x);
   for (int i = 0; i < Nv; ++i) {
-    const double slack = 2 * eps * x_scale;
+    const double slack = 4 * Nv * eps * x_scale;
     require(r.x(i) >= p.lb(i) - tol * (1 + std::abs(p.lb(i))) - slack, "x >= lb");
     require(r.x(i) <= p.ub(i) + tol * (1 + std::abs(p.ub(i))) + slack, "x <= ub");
   }

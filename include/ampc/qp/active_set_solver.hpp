@@ -354,7 +354,7 @@ class ActiveSetSolver {
   /// Solves the equality-constrained QP of the working set from the factorization,
   /// \f$y_{:k} = R^{-T} b,\ y_{k:} = -J_{:,k:}^T g,\ x = J y,\ u = R^{-1}(y_{:k} + J_{:,:k}^T
   /// g)\f$, dropping members whose multipliers are negative until the set is dual feasible (each
-  /// drop counts as an iteration). Sets x_, u_ and objective_.
+  /// drop counts as an iteration). Sets x_ and u_.
   [[nodiscard]] QpStatus solve_on_working_set(const Problem& p) noexcept {
     QpStatus status = QpStatus::Solved;
     factor_.project(p.g, w_);
@@ -389,7 +389,6 @@ class ActiveSetSolver {
     }
     y_.tail(Nv - k) = -w_.tail(Nv - k);
     detail::multiply(factor_.J(), y_, x_);
-    objective_ = Scalar(0.5) * y_.squaredNorm() + w_.dot(y_);
     return status;
   }
 
@@ -528,7 +527,6 @@ class ActiveSetSolver {
       factor_.reset(J0_);
       working_set_size_ = 0;
       x_ = x0_;
-      objective_ = Scalar(0.5) * p.g.dot(x0_);
     }
     factor_valid_ = false;  // the factorization now follows the iteration, not the stored set
     bool changed = false;
@@ -601,11 +599,12 @@ class ActiveSetSolver {
     }
     result_.iterations = iterations_;
     result_.active_constraints = working_set_size_;
+    // From x itself, not the dual iteration's running value: that one is a difference of terms
+    // of size gᵀH⁻¹g, which cancels to nothing when huge gradients are held by active sides.
+    result_.objective = Scalar(0.5) * x_.dot(H_ * x_) + p.g.dot(x_);
     if (status == QpStatus::Solved) {
-      result_.objective = objective_;
       factor_valid_ = true;
     } else {
-      result_.objective = Scalar(0.5) * x_.dot(H_ * x_) + p.g.dot(x_);
       clear_working_set();
     }
     result_.max_violation = max_violation(p);
@@ -656,7 +655,6 @@ class ActiveSetSolver {
   VariableVector y_ = VariableVector::Zero();
   VariableVector t_ = VariableVector::Zero();
   std::array<Member, Nv> members_{};
-  Scalar objective_ = Scalar(0);
   int working_set_size_ = 0;
   int resolves_since_setup_ = 0;  // 0, 1, 2, then 3 = H⁻¹ formed
   int iterations_ = 0;
