@@ -128,17 +128,24 @@ template <typename T>
   return ampc::Vector<3, T>(q(0) - l * sb, q(1) + l * sa * cb, -l * ca * cb);
 }
 
-/// Jacobian ∂r/∂q of the sphere centre (3×4): maps a force on the sphere centre to generalized
-/// forces, Q = Jᵀ F.
-[[nodiscard]] inline ampc::Matrix<3, 4> sphere_jacobian(const Parameters& p,
-                                                        const ampc::Vector<4>& q) {
+/// Jacobian (3×4) of the point at @p distance along the rod from the joint,
+/// [x_c, y_c, 0] + distance · d(α, β), with respect to q = [x_c, y_c, α, β].
+[[nodiscard]] inline ampc::Matrix<3, 4> rod_point_jacobian(const ampc::Vector<4>& q,
+                                                           double distance) {
   const auto dir = cardan_direction(q(2), q(3));
   ampc::Matrix<3, 4> j = ampc::Matrix<3, 4>::Zero();
   j(0, 0) = 1.0;
   j(1, 1) = 1.0;
-  j.col(2) = p.rod_length * dir.d_a;
-  j.col(3) = p.rod_length * dir.d_b;
+  j.col(2) = distance * dir.d_a;
+  j.col(3) = distance * dir.d_b;
   return j;
+}
+
+/// Jacobian ∂r/∂q of the sphere centre (3×4): maps a force on the sphere centre to generalized
+/// forces, Q = Jᵀ F.
+[[nodiscard]] inline ampc::Matrix<3, 4> sphere_jacobian(const Parameters& p,
+                                                        const ampc::Vector<4>& q) {
+  return rod_point_jacobian(q, p.rod_length);
 }
 
 /// The reduced equations of motion (eq. 3) with the cart accelerations as input:
@@ -177,14 +184,9 @@ struct SpringAnchor {
 
 [[nodiscard]] inline SpringAnchor spring_anchor(const Parameters& p, const ampc::Vector<4>& q) {
   const double arm = p.rod_length + p.sphere_radius();
-  const auto rod = cardan_direction(q(2), q(3));
   SpringAnchor anchor;
-  anchor.position = Vector3(q(0), q(1), 0.0) + arm * rod.d;
-  anchor.jacobian.setZero();
-  anchor.jacobian(0, 0) = 1.0;
-  anchor.jacobian(1, 1) = 1.0;
-  anchor.jacobian.col(2) = arm * rod.d_a;
-  anchor.jacobian.col(3) = arm * rod.d_b;
+  anchor.position = Vector3(q(0), q(1), 0.0) + arm * cardan_direction(q(2), q(3)).d;
+  anchor.jacobian = rod_point_jacobian(q, arm);
   return anchor;
 }
 
