@@ -4,9 +4,15 @@ add_library(pendulum_example INTERFACE)
 target_include_directories(pendulum_example INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pendulum_example INTERFACE ampc::sim)
 
+# The three controllers and run_closed_loop (controllers.hpp), compiled once: instantiating the
+# MPCs, filters and plant at the pendulum's sizes is the costliest compile of the project, and
+# the demo, the fuzzy study, tests/pendulum and benchmarks/pendulum_cycle all need it.
+add_library(pendulum_controllers STATIC controllers.cpp)
+target_link_libraries(pendulum_controllers PUBLIC pendulum_example PRIVATE ampc_warnings)
+
 # The demo: three scenarios × three controllers, one comparison table, one CSV per run.
 add_executable(pendulum_demo pendulum_demo.cpp)
-target_link_libraries(pendulum_demo PRIVATE pendulum_example ampc_warnings)
+target_link_libraries(pendulum_demo PRIVATE pendulum_controllers ampc_warnings)
 add_dependencies(ampc_demo pendulum_demo)
 add_test(NAME pendulum_demo
          COMMAND pendulum_demo --scenario all --controller all

@@ -7,6 +7,8 @@
 //   dr        OffsetFreeMpc + the Kalman filter on [x; d] with d entering like the input,
 //             E = B (eq. 13–17).
 // run_closed_loop(config, kind) runs one scenario with one of them on the nonlinear plant.
+// The controllers' setup and step and run_closed_loop are defined in controllers.cpp, compiled
+// once into the pendulum_controllers library (link it with this header).
 
 #include <ampc/estimation/estimation.hpp>
 #include <ampc/mpc/mpc.hpp>
@@ -114,47 +116,12 @@ using AdaptiveMpc = ampc::AdaptiveMpc<4, 2, 2, prediction_horizon, control_horiz
 /// The MPC with disturbance rejection of eq. 13–15, two input disturbances.
 using OffsetFreeMpc = ampc::OffsetFreeMpc<4, 2, 2, 2, prediction_horizon, control_horizon>;
 
-namespace detail {
-
-[[nodiscard]] inline ampc::Matrix<4, 4> state_process_noise(const EstimatorTuning& t) {
-  return ampc::Vector<4>(t.position_variance, t.position_variance, t.rate_variance, t.rate_variance)
-      .asDiagonal();
-}
-
-[[nodiscard]] inline ampc::Matrix<2, 2> measurement_noise(const EstimatorTuning& t) {
-  return t.measurement_variance * ampc::Matrix<2, 2>::Identity();
-}
-
-/// Fills the common part of a decision from an MPC step's result: a cycle counts as solved
-/// when the MPC succeeded (its QP returned Solved); the status names the QP outcome or, when
-/// the MPC rejected the step before the QP, the MPC status.
-template <typename Result>
-void report(const Result& result, ControlDecision& decision) noexcept {
-  decision.u = result.u;
-  decision.qp_iterations = result.iterations;
-  decision.solved = result.status == ampc::MpcStatus::Success;
-  decision.status =
-      result.status == ampc::MpcStatus::SolverFailed || result.status == ampc::MpcStatus::Success
-          ? ampc::to_string(result.qp_status)
-          : ampc::to_string(result.status);
-}
-
-}  // namespace detail
-
 /// `mpc`: the nominal MPC of eq. 6–7 with a Kalman filter on the canonical states.
 class NominalController {
  public:
   /// @param model the discrete prediction model of eq. 4–5, @param settings tuning
   NominalController(const ampc::DiscreteStateSpace<4, 2, 2>& model,
-                    const ControllerSettings& settings) {
-    const EstimatorTuning& t = settings.estimator;
-    ok_ = ampc::succeeded(filter_.configure(model, detail::state_process_noise(t),
-                                            detail::measurement_noise(t))) &&
-          ampc::succeeded(filter_.reset(
-              ampc::Vector<4>::Zero(),
-              10 * detail::state_process_noise(t) + 1e-8 * ampc::Matrix<4, 4>::Identity())) &&
-          mpc_.configure(model, settings.mpc) == ampc::MpcStatus::Success;
-  }
+                    const ControllerSettings& settings);
 
   /// True when the filter and the MPC accepted their setup.
   [[nodiscard]] bool ok() const noexcept { return ok_; }
@@ -162,14 +129,7 @@ class NominalController {
   [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
   /// One outer sample (the @ref OuterLoopController interface).
-  void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept {
-    // y was measured with the carts at the previous set-point, which was applied since the
-    // last sample: it is both the filter's input and its feedthrough input.
-    static_cast<void>(filter_.step(y, u_prev_));
-    const auto& answer = mpc_.step(filter_.state(), preview, u_prev_);
-    detail::report(answer, decision);
-    u_prev_ = answer.u;
-  }
+  void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept;
 
  private:
   ampc::KalmanFilter<4, 2, 2> filter_;
@@ -188,25 +148,7 @@ class AdaptiveController {
  public:
   /// @param model the discrete prediction model of eq. 4–5, @param settings tuning
   AdaptiveController(const ampc::DiscreteStateSpace<4, 2, 2>& model,
-                     const ControllerSettings& settings)
-      : augmented_(ampc::make_acceleration_parameter_model(model)),
-        leakage_ok_(augmented_.set_parameter_leakage(settings.estimator.theta_leakage)),
-        filter_(augmented_.process(), augmented_.measurement()) {
-    const EstimatorTuning& t = settings.estimator;
-    const ampc::Matrix<6, 6> theta_noise =
-        ampc::Vector<6>(t.theta_a_variance, t.theta_a_variance, t.theta_a_variance,
-                        t.theta_a_variance, t.theta_b_variance, t.theta_b_variance)
-            .asDiagonal();
-    const ampc::Matrix<4, 4> x_noise = detail::state_process_noise(t);
-    const ampc::Matrix<10, 10> p0 = ampc::augmented_covariance(
-        ampc::Matrix<4, 4>(10 * x_noise + 1e-8 * ampc::Matrix<4, 4>::Identity()),
-        ampc::Matrix<6, 6>(t.theta_initial_variance * ampc::Matrix<6, 6>::Identity()));
-    ok_ = leakage_ok_ &&
-          ampc::succeeded(filter_.configure(ampc::augmented_covariance(x_noise, theta_noise),
-                                            detail::measurement_noise(t))) &&
-          ampc::succeeded(filter_.reset(ampc::Vector<10>::Zero(), p0)) &&
-          mpc_.configure(model, settings.mpc) == ampc::MpcStatus::Success;
-  }
+                     const ControllerSettings& settings);
 
   /// True when the filter and the MPC accepted their setup.
   [[nodiscard]] bool ok() const noexcept { return ok_; }
@@ -214,16 +156,7 @@ class AdaptiveController {
   [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
   /// One outer sample (the @ref OuterLoopController interface).
-  void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept {
-    static_cast<void>(filter_.step(y, u_prev_));
-    const ampc::Vector<6> theta = Augmented::parameters(filter_.state());
-    const auto& answer = mpc_.step(augmented_.A(theta), augmented_.B(theta),
-                                   Augmented::state(filter_.state()), preview, u_prev_);
-    detail::report(answer, decision);
-    decision.has_parameters = true;
-    decision.parameters = theta;
-    u_prev_ = answer.u;
-  }
+  void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept;
 
  private:
   Augmented augmented_;
@@ -241,19 +174,7 @@ class DisturbanceRejectionController {
  public:
   /// @param model the discrete prediction model of eq. 4–5, @param settings tuning
   DisturbanceRejectionController(const ampc::DiscreteStateSpace<4, 2, 2>& model,
-                                 const ControllerSettings& settings) {
-    const EstimatorTuning& t = settings.estimator;
-    const ampc::Matrix<4, 2> E = model.B;
-    const auto augmented = ampc::augment_with_disturbance(model, E);
-    const ampc::Matrix<6, 6> q = ampc::augmented_covariance(
-        detail::state_process_noise(t),
-        ampc::Matrix<2, 2>(t.disturbance_variance * ampc::Matrix<2, 2>::Identity()));
-    const ampc::Matrix<6, 6> p0 = 10 * q + 1e-8 * ampc::Matrix<6, 6>::Identity();
-    ok_ = ampc::check_disturbance_observability(model, E).observable() &&
-          ampc::succeeded(filter_.configure(augmented, q, detail::measurement_noise(t))) &&
-          ampc::succeeded(filter_.reset(ampc::Vector<6>::Zero(), p0)) &&
-          mpc_.configure(model, E, settings.mpc) == ampc::MpcStatus::Success;
-  }
+                                 const ControllerSettings& settings);
 
   /// True when the filter and the MPC accepted their setup.
   [[nodiscard]] bool ok() const noexcept { return ok_; }
@@ -261,15 +182,7 @@ class DisturbanceRejectionController {
   [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
   /// One outer sample (the @ref OuterLoopController interface).
-  void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept {
-    static_cast<void>(filter_.step(y, u_prev_));
-    const Vector2 d = filter_.state().tail<2>();
-    const auto& answer = mpc_.step(filter_.state().head<4>(), d, preview, u_prev_);
-    detail::report(answer, decision);
-    decision.has_disturbance = true;
-    decision.disturbance = d;
-    u_prev_ = answer.u;
-  }
+  void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept;
 
  private:
   ampc::KalmanFilter<6, 2, 2> filter_;
@@ -314,16 +227,7 @@ template <typename Use>
 /// Runs @p config's scenario with the controller @p kind (see @ref with_controller).
 /// Thread-safe: no global state, every run owns its plant, encoders and controller.
 /// A setup failure returns a result with `plant_status = InvalidOptions` and no samples.
-[[nodiscard]] inline RunResult run_closed_loop(const RunConfig& config, ControllerKind kind,
-                                               const ControllerSettings& settings = {}) {
-  auto result = with_controller(kind, settings, [&config](auto& controller) {
-    return config.scenario == Scenario::AddedMass ? simulate<7>(config, controller)
-                                                  : simulate<4>(config, controller);
-  });
-  if (result) return std::move(*result);
-  RunResult failed;
-  failed.summary.plant_status = ampc::sim::SimStatus::InvalidOptions;
-  return failed;
-}
+[[nodiscard]] RunResult run_closed_loop(const RunConfig& config, ControllerKind kind,
+                                        const ControllerSettings& settings = {});
 
 }  // namespace pendulum

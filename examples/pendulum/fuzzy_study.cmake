@@ -1,7 +1,7 @@
 # The fuzzy-arithmetical study of the three controllers (Figures 5 and 9): pendulum_fuzzy.
 # Included from examples/pendulum/CMakeLists.txt.
 add_executable(pendulum_fuzzy pendulum_fuzzy.cpp)
-target_link_libraries(pendulum_fuzzy PRIVATE pendulum_example ampc::sim ampc_warnings)
+target_link_libraries(pendulum_fuzzy PRIVATE pendulum_controllers ampc_warnings)
 add_dependencies(ampc_demo pendulum_fuzzy)
 
 # A short study (m = 2, 1 s per run) must run through and write its CSV files.
