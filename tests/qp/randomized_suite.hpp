@@ -16,11 +16,9 @@
 
 namespace ampc::test::randomized {
 
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr int scale_down = 8;  // keep the ASan+UBSan run short; the normal build runs all
-#else
-inline constexpr int scale_down = 1;
-#endif
+// The ASan+UBSan build runs 1/8 of the problems (ampc::test::sanitized_build); the normal
+// build runs all.
+inline constexpr int scale_down = ampc::test::sanitized_build ? 8 : 1;
 
 struct Tally {
   int problems = 0;
