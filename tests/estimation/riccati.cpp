@@ -24,16 +24,18 @@ ampc::Matrix<N, N> filter_residual(const ampc::Matrix<N, N>& a, const ampc::Matr
 // 1980): with G = B R⁻¹ Bᵀ and A invertible,
 //   Z = [[A + G A⁻ᵀ Q, −G A⁻ᵀ], [−A⁻ᵀ Q, A⁻ᵀ]],
 // and the stabilizing X = U₂ U₁⁻¹ where [U₁; U₂] spans the eigenvectors of |λ| < 1.
+// The reference works in dynamic-size matrices: one EigenSolver instance for every N (each
+// fixed-size one costs GCC about ten seconds of compile time).
 template <int N, int M>
 ampc::Matrix<N, N> symplectic_solution(const ampc::Matrix<N, N>& a, const ampc::Matrix<N, M>& b,
                                        const ampc::Matrix<N, N>& q, const ampc::Matrix<M, M>& r) {
-  const ampc::Matrix<N, N> a_inv_t = a.inverse().transpose();
-  const ampc::Matrix<N, N> g = b * r.inverse() * b.transpose();
-  ampc::Matrix<2 * N, 2 * N> z;
+  const Eigen::MatrixXd a_inv_t = Eigen::MatrixXd(a).inverse().transpose();
+  const Eigen::MatrixXd g = b * Eigen::MatrixXd(r).inverse() * b.transpose();
+  Eigen::MatrixXd z(2 * N, 2 * N);
   z << a + g * a_inv_t * q, -g * a_inv_t, -a_inv_t * q, a_inv_t;
-  const Eigen::EigenSolver<ampc::Matrix<2 * N, 2 * N>> eig(z);
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(z);
   REQUIRE(eig.info() == Eigen::Success);
-  Eigen::Matrix<std::complex<double>, 2 * N, N> stable;
+  Eigen::MatrixXcd stable(2 * N, N);
   int found = 0;
   for (int i = 0; i < 2 * N; ++i) {
     if (std::abs(eig.eigenvalues()(i)) < 1.0) {
@@ -42,9 +44,7 @@ ampc::Matrix<N, N> symplectic_solution(const ampc::Matrix<N, N>& a, const ampc::
     }
   }
   REQUIRE(found == N);
-  const Eigen::Matrix<std::complex<double>, N, N> u1 = stable.template topRows<N>();
-  const Eigen::Matrix<std::complex<double>, N, N> u2 = stable.template bottomRows<N>();
-  const Eigen::Matrix<std::complex<double>, N, N> x = u2 * u1.inverse();
+  const Eigen::MatrixXcd x = stable.bottomRows(N) * stable.topRows(N).inverse();
   CHECK(x.imag().norm() <= 1e-10 * x.real().norm());
   return x.real();
 }
@@ -170,7 +170,7 @@ TEST_CASE("is_schur_stable agrees with the eigenvalues (rotations, Jordan blocks
     ampc::Matrix<6, 6> m = ampc::Matrix<6, 6>::NullaryExpr([&] { return normal(rng); });
     m *= 1.0 / std::sqrt(6.0);
     const double radius =
-        Eigen::EigenSolver<ampc::Matrix<6, 6>>(m).eigenvalues().cwiseAbs().maxCoeff();
+        Eigen::EigenSolver<Eigen::MatrixXd>(m).eigenvalues().cwiseAbs().maxCoeff();
     if (std::abs(radius - 1.0) < 1e-6) continue;
     CHECK(ampc::detail::is_schur_stable<6, double>(m) == (radius < 1.0));
     ++compared;

@@ -119,7 +119,8 @@ void check_condensed_qp(const DenseModel& model, OutputWindow window, unsigned s
   const Eigen::VectorXd g =
       F->gradient(x.cast<Scalar>(), y_ref.cast<Scalar>(), u.cast<Scalar>(), d.cast<Scalar>())
           .template cast<double>();
-  const Eigen::VectorXd du = -H.template cast<double>().llt().solve(g);
+  // Dynamic size: one LLT instance for all the sizes the suite runs.
+  const Eigen::VectorXd du = -Eigen::MatrixXd(H.template cast<double>()).llt().solve(g);
   const Eigen::VectorXd du_ls =
       ampc::test::batch_least_squares(model, Q, R, x, u, d, y_ref, P, M, s);
   CHECK(relative_error(du, du_ls) <= 50 * tolerance<Scalar>());

@@ -283,3 +283,30 @@ TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Solv
   CHECK(r.x(1) == doctest::Approx(1.0));
   CHECK(3 * r.x(0) + 3 * r.x(1) - 3 * r.x(2) == doctest::Approx(-3.07843137254902));
 }
+
+// A row pinned at DBL_MAX makes the primal step length violation / ‖z‖² overflow to inf: the
+// step is refused as a NumericalIssue before x changes. (Fuzzing found the NaN variant of this
+// step, which the solver took as blocked by no member and so removed member −1 from an empty
+// factorization, an out-of-bounds write: fuzz/corpus/qp_solver/regression_overflowing_step.)
+TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue, x finite") {
+  const double big = std::numeric_limits<double>::max();
+  ampc::QpProblem<2, 1> p;
+  p.H.setIdentity();
+  p.g.setZero();
+  p.A << 0.5, 0.5;  // ‖z‖² = 0.5, so violation / ‖z‖² = 2·DBL_MAX = inf
+  p.lbA << big;
+  p.ubA << big;
+  p.lb.setConstant(-ampc::infinity<double>);
+  p.ub.setConstant(ampc::infinity<double>);
+  ampc::ActiveSetSolver<2, 1> solver;
+  const auto& r = solver.solve(p);
+  CHECK(r.status == ampc::QpStatus::NumericalIssue);
+  CHECK(r.x.allFinite());
+  // The solver stays usable: an ordinary row next is solved.
+  p.lbA << 1.0;
+  p.ubA << 1.0;
+  const auto& ok = solver.solve(p);
+  REQUIRE(ok.status == ampc::QpStatus::Solved);
+  CHECK(ok.x(0) == doctest::Approx(1.0));
+  CHECK(ok.x(1) == doctest::Approx(1.0));
+}

@@ -494,6 +494,9 @@ class ActiveSetSolver {
         const Scalar t_primal = violation / z_norm2;
         full_step = t_primal <= t_dual;
         t = full_step ? t_primal : t_dual;
+        // A NaN or infinite step (the violation or x overflowed) neither completes nor is
+        // blocked: stop before it corrupts x or removes a member that is not there.
+        if (!(t < infinity<Scalar>)) return QpStatus::NumericalIssue;
         factor_.primal_direction(d_, z_);
         x_ += t * z_;
       }
