@@ -288,7 +288,7 @@ TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Solv
 // step is refused as a NumericalIssue before x changes. (Fuzzing found the NaN variant of this
 // step, which the solver took as blocked by no member and so removed member −1 from an empty
 // factorization, an out-of-bounds write: fuzz/corpus/qp_solver/regression_overflowing_step.)
-TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue, x finite") {
+TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue, x = 0") {
   const double big = std::numeric_limits<double>::max();
   ampc::QpProblem<2, 1> p;
   p.H.setIdentity();
@@ -301,7 +301,7 @@ TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue,
   ampc::ActiveSetSolver<2, 1> solver;
   const auto& r = solver.solve(p);
   CHECK(r.status == ampc::QpStatus::NumericalIssue);
-  CHECK(r.x.allFinite());
+  CHECK(r.x.isZero(0));  // a failure without a point returns x = 0
   // The solver stays usable: an ordinary row next is solved.
   p.lbA << 1.0;
   p.ubA << 1.0;

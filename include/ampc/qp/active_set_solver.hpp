@@ -586,6 +586,8 @@ class ActiveSetSolver {
   /// Fills the result from x_, the working set and its multipliers. Keeps the working set for the
   /// next warm start only after success.
   [[nodiscard]] const Result& finish(QpStatus status, const Problem& p) noexcept {
+    // A numerical failure of the iteration (a non-finite step) leaves no meaningful point.
+    if (status == QpStatus::NumericalIssue) return fail(status);
     if (status == QpStatus::Solved && !working_set_holds(p)) return fail(QpStatus::NumericalIssue);
     result_.status = status;
     result_.x = x_;
