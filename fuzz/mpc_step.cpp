@@ -61,13 +61,17 @@ void check_step(const Result& r, const Tuning& tuning, const ampc::Vector<Nu>& u
       "u within one move of u_prev");
 }
 
-}  // namespace
+/// The three controllers, kept from round to round within an input.
+struct Controllers {
+  Linear linear;
+  OffsetFree offset_free;
+  Adaptive adaptive;
+};
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static Linear linear;
-  static OffsetFree offset_free;
-  static Adaptive adaptive;
-  FuzzInput in(data, size);
+/// One round: configure every controller on a model from the bytes and take one step (warm
+/// from the previous round's QP when the configuration keeps it).
+void configure_and_step(FuzzInput& in, Controllers& controllers) {
+  auto& [linear, offset_free, adaptive] = controllers;
 
   Linear::Model model;
   model.A = ampc::Matrix<Nx, Nx>::Identity() + matrix<Nx, Nx>(in, 0.2);
@@ -114,5 +118,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto& r_adaptive = adaptive.step(A_adapted, B_adapted, x, y_ref, u_prev);
   require(allocations.count() == 0, "AdaptiveMpc::step allocates nothing");
   check_step(r_adaptive, tuning, u_prev, adaptive_ok);
+}
+
+}  // namespace
+
+/// An input is a sequence of up to three rounds on the same controllers, so that stale warm
+/// starts from an unrelated model are exercised; the controllers start fresh for every input,
+/// so that a finding replays from its input alone.
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Controllers controllers;
+  FuzzInput in(data, size);
+  for (int round = 0; round < 3 && (round == 0 || !in.empty()); ++round) {
+    configure_and_step(in, controllers);
+  }
   return 0;
 }

@@ -175,12 +175,27 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   require(k.complementarity <= bound * (1 + lambda) * point_scale, "KKT complementarity");
 }
 
-/// Solves @p p warm (solver kept across inputs), re-solves with a perturbed gradient, compares
-/// both with a cold solver, and checks every result.
+/// The solvers of one problem size: `warm` keeps its working set from problem to problem within
+/// an input, `cold` starts afresh for every reference solve.
+template <int Nv, int Nc>
+struct Solvers {
+  ampc::ActiveSetSolver<Nv, Nc> warm;
+  ampc::ActiveSetSolver<Nv, Nc> cold;
+};
+
+/// One instance per size, reset at the start of every input (reset_solvers): a finding must
+/// replay from its input alone, not depend on the inputs the fuzzer ran before it.
+template <int Nv, int Nc>
+Solvers<Nv, Nc>& solvers() {
+  static Solvers<Nv, Nc> instance;
+  return instance;
+}
+
+/// Solves @p p warm (from the previous problem of this input), re-solves with a perturbed
+/// gradient, compares both with a cold solver, and checks every result.
 template <int Nv, int Nc>
 void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
-  static ampc::ActiveSetSolver<Nv, Nc> warm;
-  static ampc::ActiveSetSolver<Nv, Nc> cold;
+  auto& [warm, cold] = solvers<Nv, Nc>();
   ampc::QpSettings<double> settings;
   if (in.choice(4) == 0) settings.max_iterations = 1 + static_cast<int>(in.choice(8));
   warm.set_settings(settings);
@@ -227,9 +242,12 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
   check_result(p, second, settings, cond);
 }
 
+constexpr int small_variables = 4;
+constexpr int small_rows = 3;
+
 /// Small problem: every entry from the bytes, degenerate structures on demand.
 void small_problem(FuzzInput& in) {
-  constexpr int Nv = 4, Nc = 3;
+  constexpr int Nv = small_variables, Nc = small_rows;
   ampc::QpProblem<Nv, Nc> p;
   switch (in.choice(3)) {
     case 0: {  // M Mᵀ + δ I: positive definite (or nearly singular for tiny δ)
@@ -273,10 +291,13 @@ void small_problem(FuzzInput& in) {
   exercise(in, p);
 }
 
+constexpr int pendulum_moves = 10;
+constexpr int pendulum_axes = 2;
+
 /// Large problem from the template of the pendulum MPC: two decoupled damped oscillators (the
 /// sphere's response to a cart move), Δu formulation with M = 10 moves per axis and P = 30.
 void pendulum_problem(FuzzInput& in) {
-  constexpr int M = 10, P = 30, Nu = 2, Nv = Nu * M, Nc = Nu * M;
+  constexpr int M = pendulum_moves, P = 30, Nu = pendulum_axes, Nv = Nu * M, Nc = Nu * M;
   const double dt = 0.01;
   ampc::Matrix<Nu * P, Nv> gamma = ampc::Matrix<Nu * P, Nv>::Zero();
   for (int axis = 0; axis < Nu; ++axis) {
@@ -327,12 +348,19 @@ void pendulum_problem(FuzzInput& in) {
 
 }  // namespace
 
+/// An input is a sequence of up to three problems solved by the same solvers, so that warm
+/// starts from an unrelated problem's working set are exercised and reproducible.
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  constexpr int pendulum_size = pendulum_axes * pendulum_moves;
+  solvers<small_variables, small_rows>() = {};
+  solvers<pendulum_size, pendulum_size>() = {};
   FuzzInput in(data, size);
-  if (in.choice(3) == 0) {
-    pendulum_problem(in);
-  } else {
-    small_problem(in);
+  for (int problem = 0; problem < 3 && (problem == 0 || !in.empty()); ++problem) {
+    if (in.choice(3) == 0) {
+      pendulum_problem(in);
+    } else {
+      small_problem(in);
+    }
   }
   return 0;
 }
