@@ -183,8 +183,8 @@ struct Solvers {
   ampc::ActiveSetSolver<Nv, Nc> cold;
 };
 
-/// One instance per size, reset at the start of every input (reset_solvers): a finding must
-/// replay from its input alone, not depend on the inputs the fuzzer ran before it.
+/// One instance per size, replaced by fresh solvers at the start of every input: a finding
+/// must replay from its input alone, not depend on the inputs the fuzzer ran before it.
 template <int Nv, int Nc>
 Solvers<Nv, Nc>& solvers() {
   static Solvers<Nv, Nc> instance;
