@@ -1,8 +1,8 @@
 #pragma once
 // Test models and independent reference computations for the MPC suites: random stable and
 // unstable systems, a naive simulation of the Δu-held input sequence, and the batch
-// least-squares solution of the unconstrained MPC built from simulated unit moves. The
-// functions are compiled once, in mpc_test_models.cpp (the templates excepted).
+// least-squares solution of the unconstrained MPC built from simulated unit moves. All but the
+// generic to_fixed and relative_error are compiled once, in mpc_test_models.cpp.
 
 #include <ampc/core/state_space.hpp>
 
