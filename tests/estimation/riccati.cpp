@@ -25,7 +25,7 @@ ampc::Matrix<N, N> filter_residual(const ampc::Matrix<N, N>& a, const ampc::Matr
 //   Z = [[A + G A⁻ᵀ Q, −G A⁻ᵀ], [−A⁻ᵀ Q, A⁻ᵀ]],
 // and the stabilizing X = U₂ U₁⁻¹ where [U₁; U₂] spans the eigenvectors of |λ| < 1.
 // The reference works in dynamic-size matrices: one EigenSolver instance for every N (each
-// fixed-size one costs GCC about ten seconds of compile time).
+// fixed-size one, e.g. 8×8, costs GCC about six seconds of compile time).
 template <int N, int M>
 ampc::Matrix<N, N> symplectic_solution(const ampc::Matrix<N, N>& a, const ampc::Matrix<N, M>& b,
                                        const ampc::Matrix<N, N>& q, const ampc::Matrix<M, M>& r) {
