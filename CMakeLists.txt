@@ -21,6 +21,9 @@ option(AMPC_BUILD_PACKAGING_CHECKS
        "With the tests: consumers, self-contained headers, -fno-exceptions and compile-fail checks"
        ON)
 option(AMPC_BUILD_FUZZERS "Build the libFuzzer targets (clang; use the fuzz preset)" OFF)
+option(AMPC_BUILD_FUZZ_REPLAY
+       "Build the fuzz targets without libFuzzer as ctests that replay fuzz/corpus (needs ASan)"
+       OFF)
 option(AMPC_INSTALL "Generate the install and export rules" ON)
 
 # One clear message instead of a wall of CMake errors when a dependency is missing.
@@ -85,7 +88,8 @@ target_compile_options(ampc_warnings INTERFACE
   # held by a controller) as maybe-uninitialized at -O2 and above: false positives.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
-if(AMPC_BUILD_TESTS OR AMPC_BUILD_EXAMPLES OR AMPC_BUILD_BENCHMARKS OR AMPC_BUILD_FUZZERS)
+if(AMPC_BUILD_TESTS OR AMPC_BUILD_EXAMPLES OR AMPC_BUILD_BENCHMARKS OR AMPC_BUILD_FUZZERS
+   OR AMPC_BUILD_FUZZ_REPLAY)
   enable_testing()
 endif()
 # API reference: `--target docs` (HTML in <build>/docs/html); undocumented public entities fail.
@@ -108,6 +112,6 @@ if(AMPC_BUILD_BENCHMARKS)
   ampc_require_package(benchmark)
   add_subdirectory(benchmarks)
 endif()
-if(AMPC_BUILD_FUZZERS)
+if(AMPC_BUILD_FUZZERS OR AMPC_BUILD_FUZZ_REPLAY)
   add_subdirectory(fuzz)
 endif()
