@@ -54,6 +54,8 @@ foreach(header IN LISTS AMPC_PUBLIC_HEADERS)
 endforeach()
 add_library(ampc_headers_self_contained OBJECT EXCLUDE_FROM_ALL ${header_sources})
 target_link_libraries(ampc_headers_self_contained PRIVATE ampc::sim ampc_warnings)
+# Parsing is the check; code generation would add a third to its time (measured, GCC).
+target_compile_options(ampc_headers_self_contained PRIVATE -fsyntax-only)
 add_test(NAME headers_self_contained
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}
                  --target ampc_headers_self_contained --parallel 2)
