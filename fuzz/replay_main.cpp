@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     std::error_code error;
     if (std::filesystem::is_directory(arg, error)) {
       for (const auto& entry : std::filesystem::directory_iterator(arg, error)) {
-        if (!entry.is_regular_file()) continue;
+        if (!entry.is_regular_file(error)) continue;
         if (!replay_file(entry.path())) return 1;
         ++replayed;
       }
