@@ -61,7 +61,12 @@ add_test(NAME headers_self_contained
                  --target ampc_headers_self_contained --parallel 2)
 set_tests_properties(headers_self_contained PROPERTIES LABELS install)
 
-# Consumers: an installed ampc found with find_package, and add_subdirectory.
+# Consumers: an installed ampc found with find_package, and add_subdirectory. They compile with
+# GCC when the suites do not (the test preset uses clang), so CI compiles ampc with both.
+find_program(AMPC_CONSUMER_CXX_COMPILER NAMES g++ DOC "compiler of the consumer projects")
+if(NOT AMPC_CONSUMER_CXX_COMPILER)
+  set(AMPC_CONSUMER_CXX_COMPILER ${CMAKE_CXX_COMPILER})
+endif()
 foreach(mode IN ITEMS find_package add_subdirectory)
   add_test(NAME consumer_${mode}
     COMMAND ${CMAKE_COMMAND}
@@ -69,6 +74,7 @@ foreach(mode IN ITEMS find_package add_subdirectory)
       -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
       -DGENERATOR=${CMAKE_GENERATOR}
+      -DCXX_COMPILER=${AMPC_CONSUMER_CXX_COMPILER}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
   set_tests_properties(consumer_${mode} PROPERTIES LABELS install TIMEOUT 600)
 endforeach()

@@ -9,3 +9,8 @@ endif()
 
 add_executable(ampc_consumer main.cpp)
 target_link_libraries(ampc_consumer PRIVATE ampc::ampc)
+# ampc's headers must stay warning-free in a strict user project. (GCC 12's maybe-uninitialized
+# false positives on Eigen's vectorized loads are silenced as in ampc's own targets.)
+target_compile_options(ampc_consumer PRIVATE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
