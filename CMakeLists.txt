@@ -1,4 +1,16 @@
 cmake_minimum_required(VERSION 3.25)
+# The test and asan presets name clang++; if it is missing, say which package provides it
+# instead of leaving the user with CMake's compiler-detection error.
+if(DEFINED CMAKE_CXX_COMPILER AND NOT IS_ABSOLUTE "${CMAKE_CXX_COMPILER}")
+  find_program(ampc_requested_compiler "${CMAKE_CXX_COMPILER}" NO_CACHE)
+  if(NOT ampc_requested_compiler)
+    message(FATAL_ERROR
+      "ampc: the C++ compiler '${CMAKE_CXX_COMPILER}' was not found.\n"
+      "The test and asan presets compile with clang; on Debian/Ubuntu install it with:\n"
+      "  sudo apt-get install -y clang\n"
+      "(or build the tests with GCC: cmake --workflow --preset test-gcc)")
+  endif()
+endif()
 project(ampc VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Header-only, compile-time-sized adaptive MPC toolkit")
 

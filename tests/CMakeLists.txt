@@ -79,6 +79,20 @@ foreach(mode IN ITEMS find_package add_subdirectory)
   set_tests_properties(consumer_${mode} PROPERTIES LABELS install TIMEOUT 600)
 endforeach()
 
+# A missing compiler or dependency stops the configuration with the Debian package to install.
+add_test(NAME configure_without_compiler
+         COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}
+                 -B ${CMAKE_CURRENT_BINARY_DIR}/configure_without_compiler
+                 -DCMAKE_CXX_COMPILER=ampc-no-such-compiler++)
+add_test(NAME configure_without_eigen
+         COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}
+                 -B ${CMAKE_CURRENT_BINARY_DIR}/configure_without_eigen
+                 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON)
+set_tests_properties(configure_without_compiler PROPERTIES LABELS install
+  PASS_REGULAR_EXPRESSION "sudo apt-get install -y clang")
+set_tests_properties(configure_without_eigen PROPERTIES LABELS install
+  PASS_REGULAR_EXPRESSION "sudo apt-get install -y libeigen3-dev")
+
 # The real-time headers build without exception support.
 add_library(ampc_no_exceptions OBJECT no_exceptions/runtime_headers.cpp)
 target_link_libraries(ampc_no_exceptions PRIVATE ampc::ampc ampc_warnings)
