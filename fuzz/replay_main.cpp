@@ -30,6 +30,31 @@ bool replay_file(const std::filesystem::path& path) {
   return true;
 }
 
+// Replays every regular file of a directory; false (with the reason on stderr) when the
+// directory cannot be read or an entry cannot be.
+bool replay_directory(const std::filesystem::path& directory, int& replayed) {
+  std::error_code error;
+  std::filesystem::directory_iterator entry(directory, error);
+  for (; !error && entry != std::filesystem::directory_iterator(); entry.increment(error)) {
+    std::error_code type_error;
+    const bool regular = entry->is_regular_file(type_error);
+    if (type_error) {
+      std::fprintf(stderr, "fuzz replay: cannot stat %s: %s\n", entry->path().c_str(),
+                   type_error.message().c_str());
+      return false;
+    }
+    if (!regular) continue;
+    if (!replay_file(entry->path())) return false;
+    ++replayed;
+  }
+  if (error) {
+    std::fprintf(stderr, "fuzz replay: cannot list %s: %s\n", directory.c_str(),
+                 error.message().c_str());
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,20 +65,12 @@ int main(int argc, char** argv) {
   int replayed = 0;
   for (int i = 1; i < argc; ++i) {
     const std::filesystem::path arg(argv[i]);
-    std::error_code error;
-    if (std::filesystem::is_directory(arg, error)) {
-      for (const auto& entry : std::filesystem::directory_iterator(arg, error)) {
-        if (!entry.is_regular_file(error)) continue;
-        if (!replay_file(entry.path())) return 1;
-        ++replayed;
-      }
-    } else if (!replay_file(arg)) {
-      return 1;
-    } else {
+    std::error_code not_a_directory;
+    if (std::filesystem::is_directory(arg, not_a_directory)) {
+      if (!replay_directory(arg, replayed)) return 1;
+    } else if (replay_file(arg)) {
       ++replayed;
-    }
-    if (error) {
-      std::fprintf(stderr, "fuzz replay: cannot list %s: %s\n", argv[i], error.message().c_str());
+    } else {
       return 1;
     }
   }
