@@ -1,6 +1,6 @@
-// An outside project, compiled with GCC while ampc's own suites compile with clang: realize a
-// transfer function, discretize it, and close the loop with a Kalman filter and an MPC, so that
-// both compilers instantiate the core, qp, estimation and mpc templates in every CI run.
+// An outside project, compiled with GCC (the test preset compiles ampc's own suites with clang):
+// realize a transfer function, discretize it, and close the loop with a Kalman filter and an MPC,
+// so that both compilers instantiate the core, qp, estimation and mpc templates in every CI run.
 #include <ampc/ampc.hpp>
 
 #include <cmath>
@@ -55,17 +55,21 @@ int main() {
   ampc::Vector<2> x(-0.5, 0.0);  // y = x₁ in this realization
   ampc::Vector<1> u = ampc::Vector<1>::Zero();
   const auto reference = ampc::constant_reference<P>(ampc::Vector<1>(0.5));
+  int saturated_steps = 0;  // the step must drive u into its limit, so the QP's rows engage
   for (int k = 0; k < 300; ++k) {
     const ampc::Vector<1> y = model.system.output(x, u);
     if (!ampc::succeeded(filter.step(y, u))) return fail("Kalman filter step");
     const auto& result = mpc.step(filter.state(), reference, u);
     if (!result) return fail("MPC step");
     if (std::abs(result.u(0)) > u_max * (1.0 + 1e-12)) return fail("input limit");
+    if (std::abs(result.u(0)) > u_max * (1.0 - 1e-9)) ++saturated_steps;
     u = result.u;
     x = model.system.next_state(x, u);
   }
+  if (saturated_steps == 0) return fail("the input limit never became active");
   const double y_final = model.system.output(x, u)(0);
   if (std::abs(y_final - 0.5) > 1e-3) return fail("the output did not settle at the reference");
-  std::printf("ampc consumer OK: y = %.6f after 30 s\n", y_final);
+  std::printf("ampc consumer OK: y = %.6f after 30 s, u at its limit in %d steps\n", y_final,
+              saturated_steps);
   return 0;
 }
