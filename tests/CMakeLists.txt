@@ -62,7 +62,7 @@ add_test(NAME headers_self_contained
 set_tests_properties(headers_self_contained PROPERTIES LABELS install)
 
 # Consumers: an installed ampc found with find_package, and add_subdirectory. They compile with
-# GCC when the suites do not (the test preset uses clang), so CI compiles ampc with both.
+# GCC (the test preset compiles the suites with clang), so CI compiles ampc with both.
 find_program(AMPC_CONSUMER_CXX_COMPILER NAMES g++ DOC "compiler of the consumer projects")
 if(NOT AMPC_CONSUMER_CXX_COMPILER)
   set(AMPC_CONSUMER_CXX_COMPILER ${CMAKE_CXX_COMPILER})
