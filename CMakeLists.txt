@@ -92,10 +92,13 @@ if(AMPC_INSTALL)
           DESTINATION ${AMPC_CMAKE_DIR})
 endif()
 
-# Warnings for our own targets only; never pushed onto users.
+# Warnings for our own targets only; never pushed onto users. -Werror only where the developers
+# ask for it (the test and asan presets): a user's compiler may warn where ours does not.
+option(AMPC_WARNINGS_AS_ERRORS "Treat warnings in ampc's own targets as errors" OFF)
 add_library(ampc_warnings INTERFACE)
 target_compile_options(ampc_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<BOOL:${AMPC_WARNINGS_AS_ERRORS}>:-Werror>
   # GCC 12 reports Eigen's vectorized loads of members it cannot see initialized (results
   # held by a controller) as maybe-uninitialized at -O2 and above: false positives.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)

@@ -44,6 +44,8 @@ struct ControlDecision {
   ampc::Vector<6> parameters = ampc::Vector<6>::Zero();  ///< θ̂₁ … θ̂₆ (eq. 10)
   bool has_disturbance = false;  ///< d̂ below is meaningful (MPC with disturbance rejection)
   Vector2 disturbance = Vector2::Zero();  ///< d̂ (eq. 13)
+  bool model_rejected = false;  ///< the adaptive MPC's validity policy rejected this sample's model
+  bool estimator_ok = true;     ///< the estimator's step (and projection) succeeded
 };
 
 /// An outer-loop controller: one noexcept call per sample with the measured sphere position y
@@ -105,6 +107,8 @@ struct RunSummary {
   double cycle_max_us = 0;     ///< maximum (µs)
   int max_qp_iterations = 0;   ///< largest QP iteration count
   int unsolved_cycles = 0;     ///< samples whose QP status was not Solved
+  int rejected_models = 0;     ///< samples whose adapted model the MPC rejected (used the last)
+  int estimator_failures = 0;  ///< samples whose estimator step or projection failed
   int samples = 0;             ///< outer samples simulated
   ampc::sim::SimStatus plant_status = ampc::sim::SimStatus::Success;  ///< integration outcome
 };
@@ -187,6 +191,8 @@ template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
     summary.max_cart_travel = std::max(summary.max_cart_travel, q.head<2>().norm());
     summary.max_qp_iterations = std::max(summary.max_qp_iterations, decision.qp_iterations);
     if (!decision.solved) ++summary.unsolved_cycles;
+    if (decision.model_rejected) ++summary.rejected_models;
+    if (!decision.estimator_ok) ++summary.estimator_failures;
     if (config.record) {
       result.samples.push_back(
           Sample{t, r_d, y, sphere, q, decision.u, e_r, decision, elapsed.count() * 1e6});

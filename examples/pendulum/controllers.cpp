@@ -1,4 +1,4 @@
-// The three controllers' setup and step, and run_closed_loop: compiled once into the
+// The four controllers' setup and step, and run_closed_loop: compiled once into the
 // pendulum_controllers library. Instantiating the MPCs, the QP solver, the filters and the
 // plant at the pendulum's sizes costs GCC minutes; the demo, the fuzzy study, the tests and the
 // benchmarks that include controllers.hpp link this one object instead of each repeating it.
@@ -17,6 +17,49 @@ namespace {
   return t.measurement_variance * ampc::Matrix<2, 2>::Identity();
 }
 
+/// Random-walk covariance of θ₁…θ₆ per sample.
+[[nodiscard]] ampc::Matrix<6, 6> parameter_process_noise(const EstimatorTuning& t) {
+  return ampc::Vector<6>(t.theta_a_variance, t.theta_a_variance, t.theta_a_variance,
+                         t.theta_a_variance, t.theta_b_variance, t.theta_b_variance)
+      .asDiagonal();
+}
+
+/// Initial covariance of the non-parameter states (x, or [x; d]): ten samples of their random
+/// walk plus a floor.
+template <int N>
+[[nodiscard]] ampc::Matrix<N, N> initial_state_covariance(const ampc::Matrix<N, N>& q) {
+  return 10 * q + 1e-8 * ampc::Matrix<N, N>::Identity();
+}
+
+/// Configures @p filter on [s; θ] (s = x or [x; d], process noise @p q_s) and resets it to zero
+/// with the tuning's initial variances.
+template <int Ns, typename Filter>
+[[nodiscard]] bool configure_parameter_filter(Filter& filter, const ampc::Matrix<Ns, Ns>& q_s,
+                                              const EstimatorTuning& t) {
+  const ampc::Matrix<Ns + 6, Ns + 6> p0 = ampc::augmented_covariance(
+      initial_state_covariance<Ns>(q_s),
+      ampc::Matrix<6, 6>(t.theta_initial_variance * ampc::Matrix<6, 6>::Identity()));
+  return ampc::succeeded(filter.configure(
+             ampc::augmented_covariance(q_s, parameter_process_noise(t)), measurement_noise(t))) &&
+         ampc::succeeded(filter.reset(ampc::Vector<Ns + 6>::Zero(), p0));
+}
+
+/// The UKF step followed by the projection of its estimate onto the parameter constraints; the
+/// decision's estimator flag says whether both succeeded.
+template <typename Filter, typename Projection>
+void estimate_parameters(Filter& filter, Projection& projection, bool constrained,
+                         const Vector2& y, const Vector2& u_prev,
+                         ControlDecision& decision) noexcept {
+  decision.estimator_ok = ampc::succeeded(filter.step(y, u_prev));
+  if (!constrained) return;
+  const ampc::EstimationStatus projected = projection.project(filter.state(), filter.covariance());
+  decision.estimator_ok = decision.estimator_ok && projected == ampc::EstimationStatus::Success;
+  if (projected == ampc::EstimationStatus::Success && projection.active_rows() > 0) {
+    decision.estimator_ok =
+        decision.estimator_ok && ampc::succeeded(filter.set_state(projection.projected()));
+  }
+}
+
 /// Fills the common part of a decision from an MPC step's result: a cycle counts as solved
 /// when the MPC succeeded (its QP returned Solved); the status names the QP outcome or, when
 /// the MPC rejected the step before the QP, the MPC status.
@@ -29,9 +72,24 @@ void report(const Result& result, ControlDecision& decision) noexcept {
       result.status == ampc::MpcStatus::SolverFailed || result.status == ampc::MpcStatus::Success
           ? ampc::to_string(result.qp_status)
           : ampc::to_string(result.status);
+  decision.model_rejected = result.model_check != ampc::ModelCheck::Accepted;
 }
 
 }  // namespace
+
+ParameterConstraints parameter_constraints(const ParameterModel& model,
+                                           const EstimatorTuning& tuning) {
+  // The x axis swings on the canonical states (z₁ˣ, z₂ˣ) = (0, 2), the y axis on (1, 3).
+  const auto x_axis = ampc::jury_triangle(model, 0, 2, tuning.stability_radius);
+  const auto y_axis = ampc::jury_triangle(model, 1, 3, tuning.stability_radius);
+  const double floor = 1.0 - tuning.min_input_gain;
+  const auto gains = ampc::stack(ampc::lower_bound<6>(4, -floor * model.nominal().B(2, 0)),
+                                 ampc::lower_bound<6>(5, -floor * model.nominal().B(3, 1)));
+  ParameterConstraints set = ampc::stack(ampc::stack(x_axis.rows, y_axis.rows), gains);
+  // θ enters each block in its acceleration row only, so the triangles are exact polytopes.
+  if (!x_axis.affine || !y_axis.affine) set.h.setConstant(-1.0);  // configure rejects −∞ only
+  return set;
+}
 
 NominalController::NominalController(const ampc::DiscreteStateSpace<4, 2, 2>& model,
                                      const ControllerSettings& settings) {
@@ -47,7 +105,7 @@ void NominalController::step(const Vector2& y, const ReferencePreview& preview,
                              ControlDecision& decision) noexcept {
   // y was measured with the carts at the previous set-point, which was applied since the last
   // sample: it is both the filter's input and its feedthrough input.
-  static_cast<void>(filter_.step(y, u_prev_));
+  decision.estimator_ok = ampc::succeeded(filter_.step(y, u_prev_));
   const auto& answer = mpc_.step(filter_.state(), preview, u_prev_);
   report(answer, decision);
   u_prev_ = answer.u;
@@ -57,26 +115,18 @@ AdaptiveController::AdaptiveController(const ampc::DiscreteStateSpace<4, 2, 2>& 
                                        const ControllerSettings& settings)
     : augmented_(ampc::make_acceleration_parameter_model(model)),
       leakage_ok_(augmented_.set_parameter_leakage(settings.estimator.theta_leakage)),
-      filter_(augmented_.process(), augmented_.measurement()) {
+      filter_(augmented_.process(), augmented_.measurement()),
+      constrained_(settings.estimator.constrain_parameters) {
   const EstimatorTuning& t = settings.estimator;
-  const ampc::Matrix<6, 6> theta_noise =
-      ampc::Vector<6>(t.theta_a_variance, t.theta_a_variance, t.theta_a_variance,
-                      t.theta_a_variance, t.theta_b_variance, t.theta_b_variance)
-          .asDiagonal();
-  const ampc::Matrix<4, 4> x_noise = state_process_noise(t);
-  const ampc::Matrix<10, 10> p0 = ampc::augmented_covariance(
-      ampc::Matrix<4, 4>(10 * x_noise + 1e-8 * ampc::Matrix<4, 4>::Identity()),
-      ampc::Matrix<6, 6>(t.theta_initial_variance * ampc::Matrix<6, 6>::Identity()));
-  ok_ = leakage_ok_ &&
-        ampc::succeeded(filter_.configure(ampc::augmented_covariance(x_noise, theta_noise),
-                                          measurement_noise(t))) &&
-        ampc::succeeded(filter_.reset(ampc::Vector<10>::Zero(), p0)) &&
+  ok_ = leakage_ok_ && configure_parameter_filter<4>(filter_, state_process_noise(t), t) &&
+        ampc::succeeded(projection_.configure(
+            ampc::on_parameters<4>(parameter_constraints(augmented_, t)))) &&
         mpc_.configure(model, settings.mpc) == ampc::MpcStatus::Success;
 }
 
 void AdaptiveController::step(const Vector2& y, const ReferencePreview& preview,
                               ControlDecision& decision) noexcept {
-  static_cast<void>(filter_.step(y, u_prev_));
+  estimate_parameters(filter_, projection_, constrained_, y, u_prev_, decision);
   const ampc::Vector<6> theta = Augmented::parameters(filter_.state());
   const auto& answer = mpc_.step(augmented_.A(theta), augmented_.B(theta),
                                  Augmented::state(filter_.state()), preview, u_prev_);
@@ -103,10 +153,59 @@ DisturbanceRejectionController::DisturbanceRejectionController(
 
 void DisturbanceRejectionController::step(const Vector2& y, const ReferencePreview& preview,
                                           ControlDecision& decision) noexcept {
-  static_cast<void>(filter_.step(y, u_prev_));
+  decision.estimator_ok = ampc::succeeded(filter_.step(y, u_prev_));
   const Vector2 d = filter_.state().tail<2>();
   const auto& answer = mpc_.step(filter_.state().head<4>(), d, preview, u_prev_);
   report(answer, decision);
+  decision.has_disturbance = true;
+  decision.disturbance = d;
+  u_prev_ = answer.u;
+}
+
+namespace {
+
+/// The joint model [x; d; θ] of adaptive-dr: eq. 10's parameters with the leakage of the tuning
+/// (left at 0 when invalid; the constructor checks it) and the input disturbance E = B.
+[[nodiscard]] ampc::ParameterAugmentedModel<6, 2, 2, 6> joint_model(
+    const ampc::DiscreteStateSpace<4, 2, 2>& model, const EstimatorTuning& t) {
+  ParameterModel parameters = ampc::make_acceleration_parameter_model(model);
+  static_cast<void>(parameters.set_parameter_leakage(t.theta_leakage));
+  return ampc::with_disturbance(parameters, ampc::Matrix<4, 2>(model.B));
+}
+
+}  // namespace
+
+AdaptiveDisturbanceRejectionController::AdaptiveDisturbanceRejectionController(
+    const ampc::DiscreteStateSpace<4, 2, 2>& model, const ControllerSettings& settings)
+    : joint_(joint_model(model, settings.estimator)),
+      filter_(joint_.process(), joint_.measurement()),
+      constrained_(settings.estimator.constrain_parameters) {
+  const EstimatorTuning& t = settings.estimator;
+  const ampc::Matrix<6, 6> q_s = ampc::augmented_covariance(
+      state_process_noise(t),
+      ampc::Matrix<2, 2>(t.joint_disturbance_variance * ampc::Matrix<2, 2>::Identity()));
+  const ParameterModel parameters = ampc::make_acceleration_parameter_model(model);
+  ok_ = joint_.parameter_leakage() == t.theta_leakage &&
+        ampc::check_disturbance_observability(model, ampc::Matrix<4, 2>(model.B)).observable() &&
+        configure_parameter_filter<6>(filter_, q_s, t) &&
+        ampc::succeeded(
+            projection_.configure(ampc::on_parameters<6>(parameter_constraints(parameters, t)))) &&
+        mpc_.configure(model, model.B, settings.mpc) == ampc::MpcStatus::Success;
+}
+
+void AdaptiveDisturbanceRejectionController::step(const Vector2& y,
+                                                  const ReferencePreview& preview,
+                                                  ControlDecision& decision) noexcept {
+  estimate_parameters(filter_, projection_, constrained_, y, u_prev_, decision);
+  const ampc::Vector<12>& xe = filter_.state();
+  const ampc::Vector<6> theta = Joint::parameters(xe);
+  const Vector2 d = xe.segment<2>(4);
+  const auto& answer =
+      mpc_.step(joint_.A(theta).topLeftCorner<4, 4>(), joint_.B(theta).topRows<4>(),
+                xe.head<4>(), d, preview, u_prev_);
+  report(answer, decision);
+  decision.has_parameters = true;
+  decision.parameters = theta;
   decision.has_disturbance = true;
   decision.disturbance = d;
   u_prev_ = answer.u;

@@ -1,11 +1,14 @@
 #pragma once
-// The paper's three outer-loop controllers on the prediction model of eq. 4–5, each an
-// estimator plus an MPC with the paper's tuning (Q = diag(10, 10), R = diag(80, 80), P = 70,
-// M = 10, Δt = 10 ms):
-//   mpc       LinearMpc + KalmanFilter on x (eq. 4–7);
-//   adaptive  AdaptiveMpc + UKF on [x; θ] with θ₁…θ₆ in eq. 10's structure (eq. 8–12);
-//   dr        OffsetFreeMpc + the Kalman filter on [x; d] with d entering like the input,
-//             E = B (eq. 13–17).
+// The paper's three outer-loop controllers and their combination on the prediction model of
+// eq. 4–5, each an estimator plus an MPC with the paper's tuning (Q = diag(10, 10),
+// R = diag(80, 80), P = 70, M = 10, Δt = 10 ms):
+//   mpc          LinearMpc + KalmanFilter on x (eq. 4–7);
+//   adaptive     AdaptiveMpc + UKF on [x; θ] with θ₁…θ₆ in eq. 10's structure (eq. 8–12), θ̂
+//                projected onto a stability set, adapted models checked before use;
+//   dr           OffsetFreeMpc + the Kalman filter on [x; d] with d entering like the input,
+//                E = B (eq. 13–17);
+//   adaptive-dr  AdaptiveOffsetFreeMpc + UKF on [x; d; θ] (eq. 8–17 combined): a force is
+//                estimated as d, a model error as θ.
 // run_closed_loop(config, kind) runs one scenario with one of them on the nonlinear plant.
 // The controllers' setup and step and run_closed_loop are defined in controllers.cpp, compiled
 // once into the pendulum_controllers library (link it with this header).
@@ -26,13 +29,14 @@
 namespace pendulum {
 
 /// Which outer-loop controller to run.
-enum class ControllerKind { Mpc, Adaptive, DisturbanceRejection };
+enum class ControllerKind { Mpc, Adaptive, DisturbanceRejection, AdaptiveDisturbanceRejection };
 
-/// All controllers, in the paper's order.
-inline constexpr std::array<ControllerKind, 3> all_controllers{
-    ControllerKind::Mpc, ControllerKind::Adaptive, ControllerKind::DisturbanceRejection};
+/// All controllers: the paper's three in its order, then their combination.
+inline constexpr std::array<ControllerKind, 4> all_controllers{
+    ControllerKind::Mpc, ControllerKind::Adaptive, ControllerKind::DisturbanceRejection,
+    ControllerKind::AdaptiveDisturbanceRejection};
 
-/// Command-line / file name of a controller: "mpc", "adaptive", "dr".
+/// Command-line / file name of a controller: "mpc", "adaptive", "dr", "adaptive-dr".
 [[nodiscard]] constexpr const char* to_string(ControllerKind c) noexcept {
   switch (c) {
     case ControllerKind::Mpc:
@@ -41,6 +45,8 @@ inline constexpr std::array<ControllerKind, 3> all_controllers{
       return "adaptive";
     case ControllerKind::DisturbanceRejection:
       return "dr";
+    case ControllerKind::AdaptiveDisturbanceRejection:
+      return "adaptive-dr";
   }
   return "unknown";
 }
@@ -76,6 +82,17 @@ struct EstimatorTuning {
   double theta_leakage = 1e-4;
   /// Random-walk variance of the input disturbance d (m²) per sample.
   double disturbance_variance = 1e-7;
+  /// Random-walk variance of d in the joint estimator of adaptive-dr (m²) per sample.
+  double joint_disturbance_variance = 1e-9;
+  /// Keep θ̂ in the constraint set (the Jury stability triangle of each axis' 2×2 block with
+  /// radius `stability_radius`, and input gains ≥ `min_input_gain` × nominal) by projecting the
+  /// UKF's estimate after each update (EstimateProjection).
+  bool constrain_parameters = true;
+  /// Radius of the Jury triangles: every eigenvalue of each axis' block within it.
+  double stability_radius = 1.0;
+  /// Smallest input gain B(3,1) + θ₅, B(4,2) + θ₆ as a fraction of the nominal one (one-sided:
+  /// the added mass needs larger gains).
+  double min_input_gain = 0.5;
 };
 
 /// Weights, limits and output window of the three MPCs.
@@ -115,6 +132,17 @@ using NominalMpc = ampc::LinearMpc<4, 2, 2, prediction_horizon, control_horizon>
 using AdaptiveMpc = ampc::AdaptiveMpc<4, 2, 2, prediction_horizon, control_horizon>;
 /// The MPC with disturbance rejection of eq. 13–15, two input disturbances.
 using OffsetFreeMpc = ampc::OffsetFreeMpc<4, 2, 2, 2, prediction_horizon, control_horizon>;
+/// The joint adaptive MPC with disturbance rejection (eq. 8–17), two input disturbances.
+using AdaptiveOffsetFreeMpc =
+    ampc::AdaptiveOffsetFreeMpc<4, 2, 2, 2, prediction_horizon, control_horizon>;
+/// The parameter model of eq. 8–10 on the prediction model's states.
+using ParameterModel = ampc::ParameterAugmentedModel<4, 2, 2, 6>;
+/// The constraint set on θ: two Jury triangles and two input-gain floors.
+using ParameterConstraints = ampc::LinearConstraints<8, 6>;
+
+/// The constraint set of `EstimatorTuning::constrain_parameters` for @p model.
+[[nodiscard]] ParameterConstraints parameter_constraints(const ParameterModel& model,
+                                                         const EstimatorTuning& tuning);
 
 /// `mpc`: the nominal MPC of eq. 6–7 with a Kalman filter on the canonical states.
 class NominalController {
@@ -138,10 +166,11 @@ class NominalController {
   bool ok_ = false;
 };
 
-/// `adaptive`: eq. 8–12. A UKF on [x; θ] estimates the six parameters of eq. 10, and the MPC
-/// rebuilds its prediction (H(θ̂), F(θ̂)) from A(θ̂), B(θ̂) every sample.
+/// `adaptive`: eq. 8–12. A UKF on [x; θ] estimates the six parameters of eq. 10, θ̂ is
+/// projected onto `parameter_constraints`, and the MPC rebuilds its prediction (H(θ̂), F(θ̂))
+/// from A(θ̂), B(θ̂) every sample unless its validity policy rejects the model.
 class AdaptiveController {
-  using Augmented = ampc::ParameterAugmentedModel<4, 2, 2, 6>;
+  using Augmented = ParameterModel;
   using Process = decltype(std::declval<const Augmented&>().process());
   using Measurement = decltype(std::declval<const Augmented&>().measurement());
 
@@ -162,8 +191,10 @@ class AdaptiveController {
   Augmented augmented_;
   bool leakage_ok_;  // before filter_: the filter's process copies the model with its leakage
   ampc::UnscentedKalmanFilter<10, 2, 2, Process, Measurement> filter_;
+  ampc::EstimateProjection<10, 8> projection_;
   AdaptiveMpc mpc_;
   Vector2 u_prev_ = Vector2::Zero();
+  bool constrained_ = true;
   bool ok_ = false;
 };
 
@@ -191,9 +222,41 @@ class DisturbanceRejectionController {
   bool ok_ = false;
 };
 
+/// `adaptive-dr`: eq. 8–17 combined. A UKF on the joint model [x; d; θ]
+/// (`ampc::with_disturbance(parameter model, E = B)`) explains a force by d̂ and a model error
+/// by θ̂ (projected like `adaptive`'s), and the joint MPC predicts with A(θ̂), B(θ̂) and d̂.
+class AdaptiveDisturbanceRejectionController {
+  using Joint = ampc::ParameterAugmentedModel<6, 2, 2, 6>;
+  using Process = decltype(std::declval<const Joint&>().process());
+  using Measurement = decltype(std::declval<const Joint&>().measurement());
+
+ public:
+  /// @param model the discrete prediction model of eq. 4–5, @param settings tuning
+  AdaptiveDisturbanceRejectionController(const ampc::DiscreteStateSpace<4, 2, 2>& model,
+                                         const ControllerSettings& settings);
+
+  /// True when the filter and the MPC accepted their setup.
+  [[nodiscard]] bool ok() const noexcept { return ok_; }
+  /// The state estimator (to inspect its estimate and covariance).
+  [[nodiscard]] const auto& filter() const noexcept { return filter_; }
+
+  /// One outer sample (the @ref OuterLoopController interface).
+  void step(const Vector2& y, const ReferencePreview& preview, ControlDecision& decision) noexcept;
+
+ private:
+  Joint joint_;
+  ampc::UnscentedKalmanFilter<12, 2, 2, Process, Measurement> filter_;
+  ampc::EstimateProjection<12, 8> projection_;
+  AdaptiveOffsetFreeMpc mpc_;
+  Vector2 u_prev_ = Vector2::Zero();
+  bool constrained_ = true;
+  bool ok_ = false;
+};
+
 static_assert(OuterLoopController<NominalController>);
 static_assert(OuterLoopController<AdaptiveController>);
 static_assert(OuterLoopController<DisturbanceRejectionController>);
+static_assert(OuterLoopController<AdaptiveDisturbanceRejectionController>);
 
 /// Builds the controller @p kind on the prediction model of @p settings.model_parameters
 /// (the controllers never see the plant's parameters or the added mass) and returns
@@ -220,6 +283,8 @@ template <typename Use>
       return build_and_use(std::type_identity<AdaptiveController>{});
     case ControllerKind::DisturbanceRejection:
       return build_and_use(std::type_identity<DisturbanceRejectionController>{});
+    case ControllerKind::AdaptiveDisturbanceRejection:
+      return build_and_use(std::type_identity<AdaptiveDisturbanceRejectionController>{});
   }
   return std::nullopt;
 }

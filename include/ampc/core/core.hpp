@@ -7,5 +7,6 @@
 #include <ampc/core/matrix_checks.hpp>
 #include <ampc/core/model_status.hpp>
 #include <ampc/core/realization.hpp>
+#include <ampc/core/stability.hpp>
 #include <ampc/core/state_space.hpp>
 #include <ampc/core/types.hpp>

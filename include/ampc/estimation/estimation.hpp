@@ -5,9 +5,11 @@
 
 #include <ampc/estimation/covariance.hpp>
 #include <ampc/estimation/disturbance_model.hpp>
+#include <ampc/estimation/estimate_projection.hpp>
 #include <ampc/estimation/estimation_status.hpp>
 #include <ampc/estimation/kalman_filter.hpp>
 #include <ampc/estimation/parameter_augmented_model.hpp>
+#include <ampc/estimation/parameter_constraints.hpp>
 #include <ampc/estimation/riccati.hpp>
 #include <ampc/estimation/unscented_kalman_filter.hpp>
 #include <ampc/estimation/unscented_transform.hpp>

@@ -24,6 +24,8 @@ enum class EstimationStatus {
   InvalidParameters,  ///< setup: unscented-transform parameters out of range
   NotConverged,  ///< the Riccati iteration found no stabilizing solution within its bound (pair
                  ///< not stabilizable/detectable)
+  ConstraintsInfeasible,  ///< an estimate projection found its constraint set empty; the
+                          ///< estimate was not changed
 };
 
 /// True for `EstimationStatus::Success` and `EstimationStatus::Regularized`, the two
@@ -59,6 +61,8 @@ enum class EstimationStatus {
       return "InvalidParameters";
     case EstimationStatus::NotConverged:
       return "NotConverged";
+    case EstimationStatus::ConstraintsInfeasible:
+      return "ConstraintsInfeasible";
   }
   return "Unknown";
 }

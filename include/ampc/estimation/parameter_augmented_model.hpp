@@ -4,6 +4,7 @@
 /// model whose A and B depend affinely on parameters θ, with the extended state [x; θ].
 
 #include <ampc/core/state_space.hpp>
+#include <ampc/estimation/disturbance_model.hpp>
 
 namespace ampc {
 
@@ -170,6 +171,31 @@ class ParameterAugmentedModel {
   Matrix<Nx, Nx * Np, Scalar> a_structure_ = Matrix<Nx, Nx * Np, Scalar>::Zero();
   Matrix<Nx, Nu * Np, Scalar> b_structure_ = Matrix<Nx, Nu * Np, Scalar>::Zero();
 };
+
+/// The joint model of eq. 8–17 combined: the parameter model @p model with the disturbance of
+/// eq. 13 appended to its state, \f$x_{k+1} = A(\theta) x_k + B(\theta) u_k + E d_k\f$,
+/// \f$d_{k+1} = d_k\f$, so that the extended state is \f$x_e = [x; d; \theta]\f$. The nominal
+/// part is `augment_with_disturbance(model.nominal(), E)`; each structure matrix
+/// \f$A_i, B_i\f$ acts on the x rows only; the leakage is kept. Its `A(θ)` is
+/// \f$\begin{bmatrix}A(\theta) & E\\ 0 & I\end{bmatrix}\f$: the joint adaptive MPC
+/// (`AdaptiveOffsetFreeMpc`) takes the top-left Nx×Nx block and the top Nx rows of `B(θ)`.
+/// @param model parameter model on x, @param E Nx×Nd disturbance input matrix (finite)
+template <int Nx, int Nu, int Ny, int Np, int Nd, typename Scalar>
+[[nodiscard]] ParameterAugmentedModel<Nx + Nd, Nu, Ny, Np, Scalar> with_disturbance(
+    const ParameterAugmentedModel<Nx, Nu, Ny, Np, Scalar>& model,
+    const Matrix<Nx, Nd, Scalar>& E) noexcept {
+  using Joint = ParameterAugmentedModel<Nx + Nd, Nu, Ny, Np, Scalar>;
+  Joint joint(augment_with_disturbance(model.nominal(), E));
+  for (int i = 0; i < Np; ++i) {
+    typename Joint::StateMatrix ai = Joint::StateMatrix::Zero();
+    typename Joint::InputMatrix bi = Joint::InputMatrix::Zero();
+    ai.template topLeftCorner<Nx, Nx>() = model.state_structure(i);
+    bi.template topRows<Nx>() = model.input_structure(i);
+    static_cast<void>(joint.set_structure(i, ai, bi));
+  }
+  static_cast<void>(joint.set_parameter_leakage(model.parameter_leakage()));
+  return joint;
+}
 
 /// The paper's eq. 10 structure for Nx = 4, Nu = 2 (parameters acting on the accelerations,
 /// rows 3–4 of the canonical-form model), 1-based positions:

@@ -118,6 +118,16 @@ class UnscentedKalmanFilter {
     return detail::assign_estimate(x0, P0, x_, p_);
   }
 
+  /// Replaces the estimate and keeps its covariance, e.g. with the projection of the estimate
+  /// onto constraints (`EstimateProjection`) after an update.
+  /// @param x Nx new estimate, finite
+  /// @return Success, or NumericalFailure (nothing changes) for a non-finite x
+  [[nodiscard]] EstimationStatus set_state(const StateVector& x) noexcept {
+    if (!x.allFinite()) return EstimationStatus::NumericalFailure;
+    x_ = x;
+    return EstimationStatus::Success;
+  }
+
   /// Time update through f with the input applied over the coming sample.
   /// @param u Nu input, finite
   /// @return Success, Regularized, NotConfigured, NonFiniteInput,

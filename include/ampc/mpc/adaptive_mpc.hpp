@@ -20,6 +20,13 @@ namespace ampc {
 /// `ParameterAugmentedModel` in <ampc/estimation/parameter_augmented_model.hpp>): pass
 /// `model.A(θ̂)`, `model.B(θ̂)` and \f$\hat x\f$ = `ParameterAugmentedModel::state(ukf.state())`.
 ///
+/// **Model validity.** Before a model is used it is checked by the @ref ModelValidityPolicy
+/// (on by default: spectral radius below 1 + 1e-4, optional box around the nominal model). A
+/// rejected model is not used: the step predicts with the last accepted model (its H and
+/// factorization are kept), returns Success if the QP solves, and reports the rejection in
+/// `MpcResult::model_check`; @ref rejected_models counts them. An estimator that fits a force
+/// pulse as parameters thus cannot make the MPC predict with an unstable model.
+///
 /// With A, B equal to the configured model every step gives exactly the @ref LinearMpc result.
 /// Everything else (limits, soft limits, failure policy) is as for @ref LinearMpc; a non-finite
 /// or overflowing model gives InvalidModel with the safe input.
@@ -36,6 +43,13 @@ class AdaptiveMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>
   using typename Base::StateMatrix;
   using typename Base::StateVector;
   using typename Base::Tuning;
+  using typename Base::ValidityPolicy;
+  using Base::accepted_A;
+  using Base::accepted_B;
+  using Base::model_radius_bound;
+  using Base::rejected_models;
+  using Base::set_validity_policy;
+  using Base::validity_policy;
 
   /// Default QP settings; not configured (step returns the safe input with NotConfigured).
   AdaptiveMpc() noexcept = default;
@@ -57,7 +71,8 @@ class AdaptiveMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>
   /// @param x      estimated state \f$\hat x_k\f$ (Nx)
   /// @param y_ref  reference preview \f$Y_d\f$ (P·Ny)
   /// @param u_prev previous input \f$u_{k-1}\f$ (Nu)
-  /// @return as @ref LinearMpc::step, plus InvalidModel for a non-finite or overflowing model
+  /// @return as @ref LinearMpc::step, plus InvalidModel for a non-finite or overflowing model;
+  ///         `model_check` says whether (A, B) or the last accepted model predicted
   [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
                                    const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {

@@ -5,9 +5,11 @@
 /// (eq. 8–10).
 
 #include <ampc/mpc/adaptive_mpc.hpp>
+#include <ampc/mpc/adaptive_offset_free_mpc.hpp>
 #include <ampc/mpc/condensing.hpp>
 #include <ampc/mpc/constraints.hpp>
 #include <ampc/mpc/linear_mpc.hpp>
+#include <ampc/mpc/model_validity.hpp>
 #include <ampc/mpc/mpc_result.hpp>
 #include <ampc/mpc/offset_free_mpc.hpp>
 #include <ampc/mpc/prediction.hpp>

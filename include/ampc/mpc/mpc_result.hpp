@@ -3,6 +3,7 @@
 /// Status and result of one MPC step (and the status of the setup calls).
 
 #include <ampc/core/types.hpp>
+#include <ampc/mpc/model_validity.hpp>
 #include <ampc/qp/qp_status.hpp>
 
 namespace ampc {
@@ -66,6 +67,10 @@ struct MpcResult {
   /// Soft output-limit slack ε ≥ 0 (largest relaxation of any output limit; 0 without
   /// soft limits).
   Scalar slack = Scalar(0);
+  /// Adaptive MPCs: whether this step's model was used (Accepted) or rejected by the
+  /// @ref ModelValidityPolicy (then the last accepted model predicted). Always Accepted for the
+  /// controllers with a fixed model.
+  ModelCheck model_check = ModelCheck::Accepted;
 
   /// True when @ref status is MpcStatus::Success.
   [[nodiscard]] explicit operator bool() const noexcept { return status == MpcStatus::Success; }

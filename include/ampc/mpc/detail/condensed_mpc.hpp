@@ -9,6 +9,7 @@
 #include <ampc/core/types.hpp>
 #include <ampc/mpc/condensing.hpp>
 #include <ampc/mpc/constraints.hpp>
+#include <ampc/mpc/model_validity.hpp>
 #include <ampc/mpc/mpc_result.hpp>
 #include <ampc/mpc/prediction.hpp>
 #include <ampc/mpc/tuning.hpp>
@@ -56,6 +57,7 @@ class CondensedMpc {
   using InputMatrix = Matrix<Nx, Nu, Scalar>;
   using DisturbanceMatrix = Matrix<Nx, Nd, Scalar>;
   using HessianMatrix = Matrix<num_moves, num_moves, Scalar>;
+  using ValidityPolicy = ModelValidityPolicy<Nx, Nu, Scalar>;
 
   /// Forgets the QP warm start (the next step starts from an empty working set).
   void reset_warm_start() noexcept { solver_.reset(); }
@@ -95,6 +97,12 @@ class CondensedMpc {
     C_ = model.C;
     D_ = model.D;
     E_ = E;
+    nominal_A_ = model.A;
+    nominal_B_ = model.B;
+    accepted_A_ = model.A;
+    accepted_B_ = model.B;
+    radius_bound_ = validity_.radius_bound_for(model.A);
+    rejected_models_ = 0;
     set_constant_problem_parts();
     const MpcStatus built = rebuild(model.A, model.B);
     if (built != MpcStatus::Success) return built;
@@ -112,16 +120,53 @@ class CondensedMpc {
     return checked_step(x, d, y_ref, u_prev, /*refactorize=*/false);
   }
 
-  /// One step of the adaptive MPC (eq. 8–10): rebuild the prediction and H for (A, B), then
-  /// solve with a fresh factorization, warm-started from the previous working set.
+  /// One step of the adaptive MPC (eq. 8–10): check (A, B) against the validity policy; an
+  /// accepted model rebuilds the prediction and H and solves with a fresh factorization, a
+  /// rejected one is not used — the step predicts with the last accepted model and its
+  /// factorization. Warm-started from the previous working set either way.
   [[nodiscard]] const Result& step_adapted(const StateMatrix& A, const InputMatrix& B,
                                            const StateVector& x, const DisturbanceVector& d,
                                            const OutputSequence& y_ref,
                                            const InputVector& u_prev) noexcept {
     if (!configured_) return fail(MpcStatus::NotConfigured, x, d, u_prev);
-    if (rebuild(A, B) != MpcStatus::Success) return fail(MpcStatus::InvalidModel, x, d, u_prev);
+    const ModelCheck check = validity_.check(A, B, nominal_A_, nominal_B_, radius_bound_);
+    result_.model_check = check;
+    if (check == ModelCheck::NonFinite) return fail(MpcStatus::InvalidModel, x, d, u_prev);
+    if (check != ModelCheck::Accepted) {
+      ++rejected_models_;
+      return checked_step(x, d, y_ref, u_prev, /*refactorize=*/false);
+    }
+    if (rebuild(A, B) != MpcStatus::Success) {
+      // An overflowing prediction: restore the last accepted model so that later rejected
+      // models still have one to fall back on.
+      static_cast<void>(rebuild(accepted_A_, accepted_B_));
+      static_cast<void>(solver_.set_hessian(problem_.H));
+      return fail(MpcStatus::InvalidModel, x, d, u_prev);
+    }
+    accepted_A_ = A;
+    accepted_B_ = B;
     return checked_step(x, d, y_ref, u_prev, /*refactorize=*/true);
   }
+
+  /// Replaces the validity policy of the adaptive steps (before `configure`, which computes
+  /// the effective stability bound from the nominal model).
+  /// @return false (nothing changes) for an invalid policy
+  [[nodiscard]] bool set_validity_policy(const ValidityPolicy& policy) noexcept {
+    if (!policy.is_valid()) return false;
+    validity_ = policy;
+    if (configured_) radius_bound_ = validity_.radius_bound_for(nominal_A_);
+    return true;
+  }
+  /// The validity policy of the adaptive steps.
+  [[nodiscard]] const ValidityPolicy& validity_policy() const noexcept { return validity_; }
+  /// The stability bound in use (the policy's, or raised for an unstable nominal model).
+  [[nodiscard]] Scalar model_radius_bound() const noexcept { return radius_bound_; }
+  /// Adapted models rejected since `configure`.
+  [[nodiscard]] long rejected_models() const noexcept { return rejected_models_; }
+  /// The last accepted model's A (the nominal one after `configure`).
+  [[nodiscard]] const StateMatrix& accepted_A() const noexcept { return accepted_A_; }
+  /// The last accepted model's B.
+  [[nodiscard]] const InputMatrix& accepted_B() const noexcept { return accepted_B_; }
 
  private:
   static constexpr int upper_row(int j, int i) noexcept { return num_moves + 2 * (j * Ny + i); }
@@ -254,6 +299,13 @@ class CondensedMpc {
   Matrix<Ny, Nx, Scalar> C_ = Matrix<Ny, Nx, Scalar>::Zero();
   Matrix<Ny, Nu, Scalar> D_ = Matrix<Ny, Nu, Scalar>::Zero();
   DisturbanceMatrix E_ = DisturbanceMatrix::Zero();
+  StateMatrix nominal_A_ = StateMatrix::Identity();
+  InputMatrix nominal_B_ = InputMatrix::Zero();
+  StateMatrix accepted_A_ = StateMatrix::Identity();
+  InputMatrix accepted_B_ = InputMatrix::Zero();
+  ValidityPolicy validity_{};
+  Scalar radius_bound_ = Scalar(1);
+  long rejected_models_ = 0;
   OutputSequence residual_ = OutputSequence::Zero();
   OutputSequence weighted_ = OutputSequence::Zero();
   MoveVector gradient_ = MoveVector::Zero();

@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// Projection of a Gaussian estimate onto linear inequality constraints (constrained Kalman
+/// filtering by estimate projection, Simon & Chia 2002): the parameter estimates of the adaptive
+/// MPC kept inside a set where the adapted model stays physical.
+
+#include <ampc/core/cholesky.hpp>
+#include <ampc/core/types.hpp>
+#include <ampc/estimation/estimation_status.hpp>
+#include <ampc/estimation/parameter_constraints.hpp>
+#include <ampc/qp/active_set_solver.hpp>
+
+namespace ampc {
+
+/// Projects an estimate \f$(\hat z, P)\f$ onto \f$\{z : G z \le h\}\f$ in the covariance-weighted
+/// norm,
+/// \f[\tilde z = \arg\min_{G z \le h} (z - \hat z)^T P^{-1} (z - \hat z),\f]
+/// the most probable state of the Gaussian posterior inside the set. Coordinates that are
+/// correlated with a constrained one move with it (through P), unconstrained ones with no
+/// correlation stay.
+///
+/// With \f$P = L L^T\f$ and \f$z = \hat z + L w\f$ the problem is the QP
+/// \f$\min \tfrac12 w^T w\f$ s.t. \f$G L w \le h - G \hat z\f$, solved by the bundled
+/// `ActiveSetSolver` on a Hessian I factorized once: per call one Cholesky factorization of P,
+/// one product G L and a warm-started dual active-set solve. An estimate that already satisfies
+/// every row costs one product G ẑ and is returned unchanged. The covariance is not changed
+/// (the projection moves the mean only). Allocation-free and `noexcept`.
+/// @tparam N length of the estimate, @tparam Nc rows of G
+template <int N, int Nc, typename Scalar = double>
+class EstimateProjection {
+ public:
+  using Constraints = LinearConstraints<Nc, N, Scalar>;  ///< G z ≤ h
+  using StateVector = Vector<N, Scalar>;                 ///< ẑ, N
+  using Covariance = Matrix<N, N, Scalar>;               ///< P, N×N
+
+  /// Not configured: `project` returns NotConfigured.
+  EstimateProjection() noexcept = default;
+
+  /// Stores the constraint set.
+  /// @return Success, or InvalidParameters (nothing changes) for a non-finite G, a NaN or −∞ in
+  ///         h
+  [[nodiscard]] EstimationStatus configure(const Constraints& constraints) noexcept {
+    if (!constraints.is_valid()) return EstimationStatus::InvalidParameters;
+    constraints_ = constraints;
+    problem_ = Problem{};
+    if (solver_.set_hessian(problem_.H) != QpStatus::Solved) {
+      return EstimationStatus::NumericalFailure;
+    }
+    solver_.reset();
+    configured_ = true;
+    return EstimationStatus::Success;
+  }
+
+  /// Projects (ẑ, P); the result is @ref projected (ẑ itself when it satisfies every row).
+  /// @param z N estimate, finite; @param P N×N covariance, symmetric positive definite
+  /// @return Success; NotConfigured; NumericalFailure (non-finite ẑ or P, or the solver did not
+  ///         converge); CovarianceNotPositiveDefinite; ConstraintsInfeasible (the set is
+  ///         empty). On failure @ref projected is ẑ when finite, else zero.
+  [[nodiscard]] EstimationStatus project(const StateVector& z, const Covariance& P) noexcept {
+    active_rows_ = 0;
+    projected_ = z.allFinite() ? z : StateVector::Zero();
+    if (!configured_) return EstimationStatus::NotConfigured;
+    if (!z.allFinite() || !P.allFinite()) return EstimationStatus::NumericalFailure;
+    const Vector<Nc, Scalar> slack = constraints_.h - constraints_.G * z;
+    if ((slack.array() >= Scalar(0)).all()) return EstimationStatus::Success;
+    const Cholesky<N, Scalar> llt(P);
+    if (!llt.ok()) return EstimationStatus::CovarianceNotPositiveDefinite;
+    problem_.A = constraints_.G * llt.matrixL();
+    problem_.ubA = slack;
+    const auto& qp = solver_.resolve(problem_);
+    if (qp.status == QpStatus::Infeasible) {
+      solver_.reset();
+      return EstimationStatus::ConstraintsInfeasible;
+    }
+    if (qp.status != QpStatus::Solved) {
+      solver_.reset();
+      return EstimationStatus::NumericalFailure;
+    }
+    const StateVector moved = z + llt.matrixL() * qp.x;
+    if (!moved.allFinite()) return EstimationStatus::NumericalFailure;
+    projected_ = moved;
+    active_rows_ = qp.active_constraints;
+    return EstimationStatus::Success;
+  }
+
+  /// The projected estimate of the last @ref project call.
+  [[nodiscard]] const StateVector& projected() const noexcept { return projected_; }
+  /// Rows active at the projection (0: the estimate was inside the set).
+  [[nodiscard]] int active_rows() const noexcept { return active_rows_; }
+  /// The constraint set.
+  [[nodiscard]] const Constraints& constraints() const noexcept { return constraints_; }
+  /// True after a successful @ref configure.
+  [[nodiscard]] bool is_configured() const noexcept { return configured_; }
+
+ private:
+  using Problem = QpProblem<N, Nc, Scalar>;
+  Constraints constraints_{};
+  Problem problem_{};
+  ActiveSetSolver<N, Nc, Scalar> solver_{};
+  StateVector projected_ = StateVector::Zero();
+  int active_rows_ = 0;
+  bool configured_ = false;
+};
+
+}  // namespace ampc
