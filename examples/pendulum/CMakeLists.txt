@@ -19,10 +19,14 @@ add_test(NAME pendulum_demo
          COMMAND pendulum_demo --scenario all --controller all
                  --out ${CMAKE_CURRENT_BINARY_DIR}/pendulum_results)
 set_tests_properties(pendulum_demo PROPERTIES LABELS demo TIMEOUT 300)
-# Wrong arguments exit 2 with the usage, an unwritable --out exits 1 (check_arguments.cmake).
+# Wrong arguments exit 2 with the usage, an unwritable --out exits 1 (check_arguments.cmake);
+# an out-of-range or non-numeric --rod-length-error names the accepted range, and the range's
+# ends run (0.2 s).
 add_test(NAME pendulum_demo_arguments
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_demo> -DNAME=pendulum_demo
-                 "-DBAD_ARGUMENTS=--scenario,square;--controller,pid;--duration,0;--duration,-1;--duration,1e9;--pulse-amplitude,nan;--pulse-amplitude,1e300;--added-mass,0;--added-mass,inf;--friction,maybe;--seed,-3;--seed,1.5;--out,;--frobnicate,1;--scenario"
+                 "-DBAD_ARGUMENTS=--scenario,square;--controller,pid;--duration,0;--duration,-1;--duration,1e9;--pulse-amplitude,nan;--pulse-amplitude,1e300;--added-mass,0;--added-mass,inf;--friction,maybe;--seed,-3;--seed,1.5;--out,;--frobnicate,1;--scenario;--rod-length-error"
+                 "-DBAD_MESSAGES=--rod-length-error,0.5|--rod-length-error must be in [-0.3, 0.3], got 0.5;--rod-length-error,-0.31|--rod-length-error must be in [-0.3, 0.3], got -0.31;--rod-length-error,abc|--rod-length-error must be in [-0.3, 0.3], got abc;--rod-length-error,nan|--rod-length-error must be in [-0.3, 0.3], got nan;--rod-length-error,inf|--rod-length-error must be in [-0.3, 0.3], got inf"
+                 "-DGOOD_ARGUMENTS=--scenario,circle,--controller,mpc,--duration,0.2,--rod-length-error,0.3;--scenario,pulse,--controller,dr,--duration,0.2,--rod-length-error,-0.3"
                  -DOUT_ARGUMENTS=--scenario,circle,--controller,mpc,--duration,0.1
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_arguments.cmake)

@@ -1,10 +1,12 @@
-# The fuzzy-arithmetical study of the three controllers (Figures 5 and 9): pendulum_fuzzy.
+# The fuzzy-arithmetical study of the controllers (Figures 5 and 9, and the rod-length
+# mismatch): pendulum_fuzzy.
 # Included from examples/pendulum/CMakeLists.txt.
 add_executable(pendulum_fuzzy pendulum_fuzzy.cpp)
 target_link_libraries(pendulum_fuzzy PRIVATE pendulum_controllers ampc_warnings)
 add_dependencies(ampc_demo pendulum_fuzzy)
 
-# A short study (m = 2, 1 s per run) must run through and write its CSV files.
+# A short study (all three studies, m = 2, 1 s per run) must run through and write its CSV
+# files.
 add_test(NAME pendulum_fuzzy_short
          COMMAND pendulum_fuzzy --study all --levels 2 --duration 1
                  --out ${CMAKE_CURRENT_BINARY_DIR}/fuzzy_short)
@@ -12,10 +14,11 @@ set_tests_properties(pendulum_fuzzy_short PROPERTIES TIMEOUT 300)
 # Wrong arguments exit 2 with the usage, an unwritable --out exits 1 (check_arguments.cmake).
 add_test(NAME pendulum_fuzzy_arguments
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_fuzzy> -DNAME=pendulum_fuzzy
-                 "-DBAD_ARGUMENTS=--levels,5;--study,circle;--study,pulse,--levels,0;--study,pulse,--levels,2.5;--study,pulse,--threads,-1;--study,pulse,--controller,pid;--study,pulse,--duration,0;--study,pulse,--frobnicate,1;--study,pulse,--levels"
+                 "-DBAD_ARGUMENTS=--levels,5;--study,circle;--study,pulse,--levels,0;--study,pulse,--levels,2.5;--study,pulse,--threads,-1;--study,pulse,--controller,pid;--study,pulse,--duration,0;--study,pulse,--frobnicate,1;--study,pulse,--levels;--study,mismatch,--levels,0"
                  -DOUT_ARGUMENTS=--study,pulse -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_arguments.cmake)
-# Both studies with m = 5 levels (Figures 5 and 9) are what the demo workflow shows.
+# All three studies with m = 5 levels (Figures 5 and 9, the mismatch) are what the demo
+# workflow shows.
 add_test(NAME pendulum_fuzzy
          COMMAND pendulum_fuzzy --study all --levels 5
                  --out ${CMAKE_CURRENT_BINARY_DIR}/fuzzy_results)

@@ -1,9 +1,11 @@
 // The paper's 3D pendulum in simulation: three scenarios (force pulse, circle, circle with an
-// added mass) × three controllers (MPC + Kalman filter, adaptive MPC + UKF on [x; θ], MPC with
-// disturbance rejection + disturbance-augmented Kalman filter), each on the full nonlinear
-// multibody model under the 1 kHz cart-position cascade. Prints one comparison table and
-// writes one CSV per run; examples/pendulum/plot_results.py turns them into figures like the
-// paper's 5, 8 and 10. See docs/pendulum.md.
+// added mass) × the controllers of pendulum::all_controllers (MPC + Kalman filter, adaptive MPC
+// + UKF on [x; θ], MPC with disturbance rejection + disturbance-augmented Kalman filter, …),
+// each on the full nonlinear multibody model under the 1 kHz cart-position cascade, optionally
+// with a plant–model mismatch of the rod length (--rod-length-error). Prints one comparison
+// table and writes one CSV per run, <scenario>_<controller>.csv;
+// examples/pendulum/plot_results.py turns them into figures like the paper's 5, 8 and 10. See
+// docs/pendulum.md.
 #include <pendulum/controllers.hpp>
 
 #include <chrono>
@@ -18,19 +20,37 @@
 
 namespace {
 
-constexpr const char* usage =
-    "usage: pendulum_demo [--scenario pulse|circle|added-mass|all]\n"
-    "                     [--controller mpc|adaptive|dr|all] [--duration S]\n"
-    "                     [--pulse-amplitude N] [--added-mass KG] [--friction on|off]\n"
-    "                     [--seed N] [--out DIR]\n"
-    "  --scenario         experiment (default all)\n"
-    "  --controller       outer-loop controller (default all)\n"
-    "  --duration         simulated seconds per run, > 0 (default 10)\n"
-    "  --pulse-amplitude  p1 of eq. 19 in N, |p1| <= 100 (default 5)\n"
-    "  --added-mass       m_a of Fig. 7 in kg, 0 < m_a <= 10 (default 1)\n"
-    "  --friction         belt friction in the plant (default on)\n"
-    "  --seed             encoder-noise seed (default 1)\n"
-    "  --out              directory for the CSV files (default pendulum_results)\n";
+/// Largest relative rod-length error of the plant that --rod-length-error accepts.
+constexpr double max_rod_length_error = 0.3;
+
+// The controller names for the usage text, from pendulum::all_controllers: "mpc|adaptive|…".
+std::string controller_names() {
+  std::string names;
+  for (const pendulum::ControllerKind c : pendulum::all_controllers) {
+    names += pendulum::to_string(c);
+    names += '|';
+  }
+  return names + "all";
+}
+
+void print_usage(std::FILE* stream) {
+  std::fprintf(stream,
+               "usage: pendulum_demo [--scenario pulse|circle|added-mass|all]\n"
+               "                     [--controller %s] [--duration S]\n"
+               "                     [--pulse-amplitude N] [--added-mass KG] [--friction on|off]\n"
+               "                     [--rod-length-error F] [--seed N] [--out DIR]\n"
+               "  --scenario          experiment (default all)\n"
+               "  --controller        outer-loop controller (default all)\n"
+               "  --duration          simulated seconds per run, > 0 (default 10)\n"
+               "  --pulse-amplitude   p1 of eq. 19 in N, |p1| <= 100 (default 5)\n"
+               "  --added-mass        m_a of Fig. 7 in kg, 0 < m_a <= 10 (default 1)\n"
+               "  --friction          belt friction in the plant (default on)\n"
+               "  --rod-length-error  plant rod length L_r = (1 + F) x the model's,\n"
+               "                      |F| <= %g (default 0; the controllers keep the model's)\n"
+               "  --seed              encoder-noise seed (default 1)\n"
+               "  --out               directory for the CSV files (default pendulum_results)\n",
+               controller_names().c_str(), max_rod_length_error);
+}
 
 struct Options {
   std::vector<pendulum::Scenario> scenarios{pendulum::all_scenarios.begin(),
@@ -39,6 +59,7 @@ struct Options {
                                                     pendulum::all_controllers.end()};
   pendulum::ScenarioSettings settings{};
   bool friction = true;
+  double rod_length_error = 0;  // F: plant L_r = (1 + F) × the model's
   std::uint64_t seed = 1;
   std::string out = "pendulum_results";
 };
@@ -96,6 +117,14 @@ std::optional<Options> parse(int argc, char** argv) {
     } else if (flag == "--friction") {
       ok = value == "on" || value == "off";
       options.friction = value == "on";
+    } else if (flag == "--rod-length-error") {
+      const auto v = parse_number(value);
+      if (!v || std::abs(*v) > max_rod_length_error) {
+        std::fprintf(stderr, "pendulum_demo: --rod-length-error must be in [%g, %g], got %s\n",
+                     -max_rod_length_error, max_rod_length_error, argv[i]);
+        return std::nullopt;
+      }
+      options.rod_length_error = *v;
     } else if (flag == "--seed") {
       const auto v = parse_number(value);
       ok = v && *v >= 0 && *v == std::floor(*v) && *v < 1.8e19;
@@ -152,13 +181,13 @@ bool write_csv(const std::filesystem::path& path, const pendulum::RunResult& res
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
-      std::fputs(usage, stdout);
+      print_usage(stdout);
       return 0;
     }
   }
   const auto options = parse(argc, argv);
   if (!options) {
-    std::fputs(usage, stderr);
+    print_usage(stderr);
     return 2;
   }
   const std::filesystem::path out(options->out);
@@ -170,10 +199,16 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  std::printf("%-11s %-9s %12s %12s %10s %10s %9s %9s %9s %7s %8s\n", "scenario", "controller",
+  if (options->rod_length_error != 0) {
+    const double model_length = pendulum::ControllerSettings{}.model_parameters.rod_length;
+    std::printf("plant rod length L_r = %.4f m = (1 %+g) x the model's %.4f m\n",
+                model_length * (1 + options->rod_length_error), options->rod_length_error,
+                model_length);
+  }
+  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s\n", "scenario", "controller",
               "rms e_r", "max e_r", "max defl", "max cart", "cyc mean", "cyc p99", "cyc max",
               "max QP", "unsolved");
-  std::printf("%-11s %-9s %12s %12s %10s %10s %9s %9s %9s %7s %8s\n", "", "", "[cm^2]", "[cm^2]",
+  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s\n", "", "", "[cm^2]", "[cm^2]",
               "[cm]", "[cm]", "[us]", "[us]", "[us]", "[iter]", "[cycles]");
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
@@ -183,10 +218,20 @@ int main(int argc, char** argv) {
       config.scenario = scenario;
       config.settings = options->settings;
       config.plant.friction.enabled = options->friction;
+      // Plant–model mismatch: only the simulated plant's rod is longer or shorter; the
+      // controllers build their prediction model from ControllerSettings::model_parameters
+      // (the nominal Table 1 rod). The measured sphere position y uses the plant's (true)
+      // geometry, as simulate() computes it from RunConfig::plant: the rig's sphere position
+      // is taken to be measured correctly, so the study isolates the dynamic mismatch (ω₀, the
+      // feedthrough D, C) from a calibration error of the kinematics, which would bias y by
+      // F·L_r·sin β (≈ 1 cm on the circle at F = 0.15) and show as a tracking offset that no
+      // controller can see. docs/pendulum.md, "Plant–model mismatch".
+      config.plant.rod_length = (1 + options->rod_length_error) *
+                                pendulum::ControllerSettings{}.model_parameters.rod_length;
       config.seed = options->seed;
       const pendulum::RunResult result = pendulum::run_closed_loop(config, kind);
       const auto& s = result.summary;
-      std::printf("%-11s %-9s %12.4f %12.4f %10.2f %10.2f %9.1f %9.1f %9.1f %7d %8d%s\n",
+      std::printf("%-11s %-11s %12.4f %12.4f %10.2f %10.2f %9.1f %9.1f %9.1f %7d %8d%s\n",
                   pendulum::to_string(scenario), pendulum::to_string(kind),
                   s.rms_tracking_error * 1e4, s.max_tracking_error * 1e4, s.max_deflection * 100,
                   s.max_cart_travel * 100, s.cycle_mean_us, s.cycle_p99_us, s.cycle_max_us,

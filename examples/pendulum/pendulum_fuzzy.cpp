@@ -4,7 +4,10 @@
 //               p̃₁ = 5 N ± 100 % = ⟨0, 5, 10⟩ N (eq. 18); outputs the fuzzy-valued sphere
 //               position r_x(t) and cart position x_c(t) (Figure 5);
 //   added-mass  the mass of Fig. 7 on the circle run is p̃₂ = 1 kg ± 100 % = ⟨0, 1, 2⟩ kg;
-//               outputs the fuzzy-valued quadratic tracking error e_r(t) (Figure 9).
+//               outputs the fuzzy-valued quadratic tracking error e_r(t) (Figure 9);
+//   mismatch    plant–model mismatch: the plant's rod length is (1 + F̃) × the model's with
+//               F̃ = ⟨−0.15, 0, 0.15⟩ on the 20 s circle (the controllers keep the nominal
+//               model); outputs the fuzzy-valued e_r(t) and its RMS and peak.
 // Every grid point of the transformation method is one closed-loop simulation of the nonlinear
 // plant (run in parallel); every run uses the same encoder-noise realization, so the bands come
 // from the fuzzy parameter alone. Writes one CSV per study and controller (per time sample the
@@ -39,17 +42,6 @@ namespace {
 
 namespace fz = ampc::fuzzy;
 
-constexpr const char* usage =
-    "usage: pendulum_fuzzy --study pulse|added-mass|all [--levels M] [--threads N]\n"
-    "                      [--controller mpc|adaptive|dr|all] [--duration S] [--out DIR]\n"
-    "  --study       pulse: peak force p1 = <0, 5, 10> N of eq. 19, fuzzy r_x(t), x_c(t);\n"
-    "                added-mass: added mass p2 = <0, 1, 2> kg on the circle, fuzzy e_r(t)\n"
-    "  --levels      alpha-levels m >= 1 above mu = 0 (default 5; 2m + 1 runs per controller)\n"
-    "  --threads     worker threads, 0 = all hardware threads (default 0)\n"
-    "  --controller  outer-loop controller (default all)\n"
-    "  --duration    simulated seconds per run, > 0 (default: pulse 6, added-mass 10)\n"
-    "  --out         directory for the CSV files (default fuzzy_results)\n";
-
 /// A time series of one run that becomes a fuzzy-valued time series.
 struct SignalSpec {
   const char* name;
@@ -66,17 +58,21 @@ struct MeasureSpec {
   double (*value)(const pendulum::RunResult&);
 };
 
-/// One of the two studies: the fuzzy parameter, how it enters a run, what is recorded.
+/// One study: the fuzzy parameter, how it enters a run, what is recorded.
 struct StudySpec {
   const char* name;
-  const char* symbol;     // "p1", "p2"
-  const char* parameter;  // description of p̃ for the report
-  const char* unit;       // of the parameter
-  double nominal;         // p̂ of eq. 18 (spread ±100 %)
-  double duration;        // default simulated time (s)
+  const char* symbol;        // "p1", "p2", "F"
+  const char* parameter;     // description of p̃ for the report
+  const char* unit;          // of the parameter ("" when dimensionless)
+  double left, peak, right;  // p̃ = ⟨left, peak, right⟩ (eq. 18: p̂ ± 100 % for p1, p2)
+  double duration;           // default simulated time (s)
   std::span<const SignalSpec> signals;
   std::span<const MeasureSpec> measures;
   void (*apply)(double value, pendulum::RunConfig& config);
+
+  [[nodiscard]] fz::TriangularFuzzyNumber<> fuzzy_parameter() const noexcept {
+    return {left, peak, right};
+  }
 };
 
 double peak_abs(const pendulum::RunResult& r, double (*value)(const pendulum::Sample&)) {
@@ -103,27 +99,71 @@ constexpr std::array pulse_measures{
     MeasureSpec{"peak |x_c|", "cm", 100.0,
                 [](const pendulum::RunResult& r) { return peak_abs(r, cart_x); }}};
 
-constexpr std::array added_mass_signals{SignalSpec{"e_r", "cm^2", 1e4, tracking_error}};
-constexpr std::array added_mass_measures{
+// The circle studies (added mass, mismatch): e_r(t), its peak and RMS.
+constexpr std::array tracking_signals{SignalSpec{"e_r", "cm^2", 1e4, tracking_error}};
+constexpr std::array tracking_measures{
     MeasureSpec{"peak e_r", "cm^2", 1e4,
                 [](const pendulum::RunResult& r) { return r.summary.max_tracking_error; }},
     MeasureSpec{"rms e_r", "cm^2", 1e4,
                 [](const pendulum::RunResult& r) { return r.summary.rms_tracking_error; }}};
 
 constexpr std::array studies{
-    StudySpec{"pulse", "p1", "peak force of eq. 19", "N", 5.0, 6.0, pulse_signals, pulse_measures,
+    StudySpec{"pulse", "p1", "peak force of eq. 19", "N", 0.0, 5.0, 10.0, 6.0, pulse_signals,
+              pulse_measures,
               [](double value, pendulum::RunConfig& config) {
                 config.scenario = pendulum::Scenario::Pulse;
                 config.settings.pulse_amplitude = value;
               }},
-    StudySpec{
-        "added-mass", "p2", "added mass of Fig. 7 on the circle", "kg", 1.0, 10.0,
-        added_mass_signals, added_mass_measures, [](double value, pendulum::RunConfig& config) {
-          // Without mass the 7-DOF model's mass matrix is singular; its limit m_a → 0 is
-          // the plain circle run, which is what the support's end point m_a = 0 means.
-          config.scenario = value > 0 ? pendulum::Scenario::AddedMass : pendulum::Scenario::Circle;
-          config.settings.added_mass = value;
-        }}};
+    StudySpec{"added-mass", "p2", "added mass of Fig. 7 on the circle", "kg", 0.0, 1.0, 2.0, 10.0,
+              tracking_signals, tracking_measures,
+              [](double value, pendulum::RunConfig& config) {
+                // Without mass the 7-DOF model's mass matrix is singular; its limit m_a → 0 is
+                // the plain circle run, which is what the support's end point m_a = 0 means.
+                config.scenario =
+                    value > 0 ? pendulum::Scenario::AddedMass : pendulum::Scenario::Circle;
+                config.settings.added_mass = value;
+              }},
+    StudySpec{"mismatch", "F", "plant rod length (1 + F) x the model's, on the circle", "", -0.15,
+              0.0, 0.15, 20.0, tracking_signals, tracking_measures,
+              [](double value, pendulum::RunConfig& config) {
+                // As pendulum_demo --rod-length-error: only the plant changes; the controllers
+                // keep the nominal model, and y uses the plant's (true) geometry.
+                config.scenario = pendulum::Scenario::Circle;
+                config.plant.rod_length =
+                    (1 + value) * pendulum::ControllerSettings{}.model_parameters.rod_length;
+              }}};
+
+// "a|b|c" from the names of @p items.
+template <typename Range, typename Name>
+std::string joined_names(const Range& items, Name name) {
+  std::string text;
+  for (const auto& item : items) {
+    if (!text.empty()) text += '|';
+    text += name(item);
+  }
+  return text;
+}
+
+void print_usage(std::FILE* stream) {
+  const std::string study_names = joined_names(studies, [](const StudySpec& s) { return s.name; });
+  const std::string controller_names = joined_names(
+      pendulum::all_controllers, [](pendulum::ControllerKind c) { return pendulum::to_string(c); });
+  std::fprintf(
+      stream,
+      "usage: pendulum_fuzzy --study %s|all [--levels M] [--threads N]\n"
+      "                      [--controller %s|all] [--duration S] [--out DIR]\n"
+      "  --study       pulse: peak force p1 = <0, 5, 10> N of eq. 19, fuzzy r_x(t), x_c(t);\n"
+      "                added-mass: added mass p2 = <0, 1, 2> kg on the circle, fuzzy e_r(t);\n"
+      "                mismatch: plant rod length (1 + F) x the model's, F = <-0.15, 0, 0.15>,\n"
+      "                on the circle, fuzzy e_r(t)\n"
+      "  --levels      alpha-levels m >= 1 above mu = 0 (default 5; 2m + 1 runs per controller)\n"
+      "  --threads     worker threads, 0 = all hardware threads (default 0)\n"
+      "  --controller  outer-loop controller (default all)\n"
+      "  --duration    simulated seconds per run, > 0 (default: pulse 6, added-mass 10,\n"
+      "                mismatch 20)\n"
+      "  --out         directory for the CSV files (default fuzzy_results)\n",
+      study_names.c_str(), controller_names.c_str());
+}
 
 struct Options {
   std::vector<const StudySpec*> studies;
@@ -329,7 +369,9 @@ struct MeasureRow {
   const char* controller;
   const MeasureSpec* measure;
   double nominal, lower, upper;
+  double at_left, at_right;  // the runs at the support's ends, p = a⁽⁰⁾ and p = b⁽⁰⁾
   double gain, normalized_gain;  // η⁽⁰⁾ (unit per parameter unit) and η̄⁽⁰⁾ (dimensionless)
+  bool normalized;               // η̄⁽⁰⁾ is defined (p̂ ≠ 0 and q̂ ≠ 0)
 };
 
 // Per study and controller: the widest μ = 0 band of each signal over time, the run facts.
@@ -345,27 +387,33 @@ struct ControllerRow {
 void print_study(const StudySpec& study, const fz::TriangularFuzzyNumber<>& parameter,
                  std::size_t levels, double duration, const std::vector<MeasureRow>& measures,
                  const std::vector<ControllerRow>& controllers) {
-  std::printf("\n%s study: %s = %s = <%g, %g, %g> %s, m = %zu levels, %.1f s per run\n", study.name,
-              study.symbol, study.parameter, parameter.left(), parameter.peak(), parameter.right(),
-              study.unit, levels, duration);
-  std::printf("%-9s %-11s %9s %21s %9s %12s %8s\n", "", "", "nominal", "mu = 0 band", "width",
-              "gain eta0", "eta0 norm");
+  std::printf("\n%s study: %s = %s = <%g, %g, %g>%s%s, m = %zu levels, %.1f s per run\n",
+              study.name, study.symbol, study.parameter, parameter.left(), parameter.peak(),
+              parameter.right(), *study.unit != '\0' ? " " : "", study.unit, levels, duration);
+  char left[32], right[32];
+  std::snprintf(left, sizeof left, "at %s = %g", study.symbol, parameter.left());
+  std::snprintf(right, sizeof right, "at %s = %g", study.symbol, parameter.right());
+  std::printf("%-11s %-11s %9s %12s %12s %21s %9s %15s %9s\n", "", "", "nominal", left, right,
+              "mu = 0 band", "width", "gain eta0", "eta0 norm");
   for (const MeasureRow& r : measures) {
     const double s = r.measure->scale;
     char band[64];
     std::snprintf(band, sizeof band, "[%.3f, %.3f]", r.lower * s, r.upper * s);
-    char unit[32];
-    std::snprintf(unit, sizeof unit, "%s/%s", r.measure->unit, study.unit);
-    std::printf("%-9s %-11s %9.3f %21s %9.3f %7.3f %-4s %8.3f   [%s]\n", r.controller,
-                r.measure->name, r.nominal * s, band, (r.upper - r.lower) * s, r.gain * s, unit,
-                r.normalized_gain, r.measure->unit);
+    char gain[48];
+    std::snprintf(gain, sizeof gain, "%.3f %s%s%s", r.gain * s, r.measure->unit,
+                  *study.unit != '\0' ? "/" : "", study.unit);
+    char normalized[16] = "n/a";  // p̂ = 0 or q̂ = 0: η̄ is undefined
+    if (r.normalized) std::snprintf(normalized, sizeof normalized, "%.3f", r.normalized_gain);
+    std::printf("%-11s %-11s %9.3f %12.3f %12.3f %21s %9.3f %15s %9s   [%s]\n", r.controller,
+                r.measure->name, r.nominal * s, r.at_left * s, r.at_right * s, band,
+                (r.upper - r.lower) * s, gain, normalized, r.measure->unit);
   }
-  std::printf("%-9s", "");
+  std::printf("%-11s", "");
   for (const SignalSpec& s : study.signals)
     std::printf(" %22s", (std::string("widest ") + s.name + " band").c_str());
   std::printf(" %9s %6s %8s\n", "unsolved", "runs", "wall");
   for (const ControllerRow& c : controllers) {
-    std::printf("%-9s", c.controller);
+    std::printf("%-11s", c.controller);
     for (std::size_t s = 0; s < c.widest_band.size(); ++s) {
       const SignalSpec& signal = study.signals[s];
       char text[48];
@@ -382,13 +430,13 @@ void print_study(const StudySpec& study, const fz::TriangularFuzzyNumber<>& para
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
-      std::fputs(usage, stdout);
+      print_usage(stdout);
       return 0;
     }
   }
   const auto options = parse(argc, argv);
   if (!options) {
-    std::fputs(usage, stderr);
+    print_usage(stderr);
     return 2;
   }
   // Refuse an unusable output directory before hours of simulation, not after.
@@ -413,7 +461,7 @@ int main(int argc, char** argv) {
 
   const fz::TransformationForm form = fz::TransformationForm::General;
   const auto runs_per_controller = [&](const StudySpec& study) {
-    const std::array parameter{fz::TriangularFuzzyNumber(study.nominal, fz::Spread{1.0})};
+    const std::array parameter{study.fuzzy_parameter()};
     return fz::count_evaluations(parameter, options->levels, form).value;
   };
   std::size_t total = 0;
@@ -427,7 +475,7 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
   for (const StudySpec* study : options->studies) {
-    const fz::TriangularFuzzyNumber parameter(study->nominal, fz::Spread{1.0});
+    const fz::TriangularFuzzyNumber<> parameter = study->fuzzy_parameter();
     const std::array params{parameter};
     const double duration = options->duration.value_or(study->duration);
     std::vector<MeasureRow> measure_rows;
@@ -471,9 +519,17 @@ int main(int argc, char** argv) {
         const std::size_t index = model.measure_offset() + m;
         const fz::FuzzyNumber<double>& q = result.outputs[index];
         const auto influence = fz::influence_measures(result, index);
-        measure_rows.push_back({pendulum::to_string(kind), &study->measures[m], q.core().midpoint(),
-                                q.support().lower, q.support().upper, influence.gain_factors(0, 0),
-                                influence.normalized_gain_factors(0, 0)});
+        // The support level's grid runs from the run at a⁽⁰⁾ to the run at b⁽⁰⁾.
+        const std::vector<std::size_t>& support_grid = result.samples.level_points[0];
+        const auto run_value = [&](std::size_t point) {
+          return result.samples.outputs(static_cast<Eigen::Index>(index),
+                                        static_cast<Eigen::Index>(point));
+        };
+        measure_rows.push_back(
+            {pendulum::to_string(kind), &study->measures[m], q.core().midpoint(), q.support().lower,
+             q.support().upper, run_value(support_grid.front()), run_value(support_grid.back()),
+             influence.gain_factors(0, 0), influence.normalized_gain_factors(0, 0),
+             influence.degree_status != fz::FuzzyStatus::ZeroNominal});
       }
       ControllerRow row{pendulum::to_string(kind), {}, {}, 0, result.evaluations, wall.count()};
       const std::size_t k = model.samples();

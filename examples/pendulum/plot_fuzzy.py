@@ -5,27 +5,51 @@ Usage: /usr/bin/python3 plot_fuzzy.py [DIR [IMAGE_DIR]]
   DIR        the --out directory of pendulum_fuzzy (default ./fuzzy_results)
   IMAGE_DIR  where the PNGs go (default DIR)
 
-Reads DIR/fuzzy_<study>_<controller>.csv and writes
+Reads DIR/fuzzy_<study>_<controller>.csv (every controller found, e.g. mpc, adaptive, dr,
+adaptive-dr) and writes
   fuzzy_pulse.png       fuzzy-valued sphere position r_x and cart position x_c (Figure 5)
   fuzzy_added_mass.png  fuzzy-valued quadratic tracking error e_r (Figure 9)
+  fuzzy_mismatch.png    fuzzy-valued e_r with the plant's rod length (1 + F) x the model's
 Every α-cut [lo, hi] at level μ is drawn as a translucent band, so the colour deepens towards
-μ = 1; the line is the nominal run (μ = 1). Needs Debian's python3-matplotlib.
+μ = 1; the line is the nominal run (μ = 1). Needs Debian's python3-matplotlib (the shebang is
+/usr/bin/python3 for that reason: a python3 earlier on PATH, e.g. pyenv's, may lack it).
 """
 
 import csv
+import glob
 import os
 import re
 import sys
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit("plot_fuzzy.py: needs matplotlib; run it with Debian's /usr/bin/python3 "
+             "(apt-get install python3-matplotlib)")
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
+# Legend and colour of the known controllers, in the paper's order (as in plot_results.py); any
+# other controller found in the directory gets the next colour of SPARE_COLORS and its CSV name.
 CONTROLLERS = [("mpc", "MPC", "tab:blue"), ("adaptive", "adaptive MPC", "tab:red"),
-               ("dr", "MPC with disturbance rejection", "tab:green")]
+               ("dr", "MPC with disturbance rejection", "tab:green"),
+               ("adaptive-dr", "adaptive MPC with disturbance rejection", "tab:purple")]
+SPARE_COLORS = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 COLUMN = re.compile(r"^(?P<signal>.+)_(?P<side>lo|hi)_mu(?P<mu>[0-9.e+-]+)$")
+
+
+def controllers(directory, study):
+    """(key, label, colour, path) of every DIR/fuzzy_<study>_<controller>.csv: the known
+    controllers in the paper's order with their own colours, then the others sorted by name."""
+    prefix = os.path.join(directory, f"fuzzy_{study}_")
+    paths = {path[len(prefix):-len(".csv")]: path
+             for path in glob.glob(glob.escape(prefix) + "*.csv")}
+    known = [(key, label, color, paths[key]) for key, label, color in CONTROLLERS if key in paths]
+    others = sorted(set(paths) - {key for key, _, _ in CONTROLLERS})
+    return known + [(key, key, SPARE_COLORS[i % len(SPARE_COLORS)], paths[key])
+                    for i, key in enumerate(others)]
 
 
 def load(path):
@@ -68,16 +92,13 @@ def plot_study(directory, image_dir, study, panels, filename, title, per_control
                floor=None):
     """One panel per signal with all controllers; or, with per_controller, one panel per
     controller and signal on a shared logarithmic axis with its lower end at floor."""
-    found = []
-    for key, label, color in CONTROLLERS:
-        path = os.path.join(directory, f"fuzzy_{study}_{key}.csv")
-        if os.path.exists(path):
-            found.append((label, color) + load(path))
+    found = [(label, color) + load(path) for _, label, color, path in controllers(directory, study)]
     if not found:
         return None
     groups = ([(panel, [run]) for run in found for panel in panels] if per_controller
               else [(panel, found) for panel in panels])
-    fig, axes = plt.subplots(1, len(groups), figsize=(5.5 * len(groups), 4), squeeze=False,
+    width = 4.5 if per_controller else 5.5  # inches per panel
+    fig, axes = plt.subplots(1, len(groups), figsize=(width * len(groups), 4), squeeze=False,
                              sharey=per_controller)
     for axis, ((signal, scale, ylabel), runs) in zip(axes[0], groups):
         for label, color, t, signals in runs:
@@ -115,6 +136,11 @@ def main(argv):
         plot_study(directory, image_dir, "added-mass",
                    [("e_r", 1e4, "tracking error e_r = ‖r_d − r‖² [cm²]")],
                    "fuzzy_added_mass.png", "circle with added mass p₂ = ⟨0, 1, 2⟩ kg",
+                   per_controller=True, floor=1e-3),
+        plot_study(directory, image_dir, "mismatch",
+                   [("e_r", 1e4, "tracking error e_r = ‖r_d − r‖² [cm²]")],
+                   "fuzzy_mismatch.png",
+                   "circle, plant rod length (1 + F) × the model's, F = ⟨−0.15, 0, 0.15⟩",
                    per_controller=True, floor=1e-3),
     ]
     written = [w for w in written if w is not None]

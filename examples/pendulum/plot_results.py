@@ -3,25 +3,47 @@
 
 Usage: /usr/bin/python3 plot_results.py [DIR]   (DIR defaults to ./pendulum_results)
 
-Reads DIR/<scenario>_<controller>.csv and writes into DIR:
+Reads DIR/<scenario>_<controller>.csv (every controller found, e.g. mpc, adaptive, dr,
+adaptive-dr) and writes into DIR:
   fig5_pulse.png        sphere position r_x and cart position x_c under the force pulse
   fig8_circle.png       quadratic tracking error e_r on the circle, and the paths
-  fig10_added_mass.png  r_x, x_c and the adaptive MPC's parameters with the added mass
-                        (plus e_r, like Fig. 9)
-Needs Debian's python3-matplotlib.
+  fig10_added_mass.png  r_x, x_c and the estimated parameters theta of every controller that
+                        has them (the adaptive ones) with the added mass (plus e_r on a
+                        logarithmic axis, like Fig. 9)
+Needs Debian's python3-matplotlib (the shebang is /usr/bin/python3 for that reason: a python3
+earlier on PATH, e.g. pyenv's, may lack it).
 """
 
 import csv
+import glob
+import math
 import os
 import sys
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit("plot_results.py: needs matplotlib; run it with Debian's /usr/bin/python3 "
+             "(apt-get install python3-matplotlib)")
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+# Legend and colour of the known controllers, in the paper's order; any other controller found
+# in the directory gets the next colour of SPARE_COLORS and its CSV name as label.
 CONTROLLERS = [("mpc", "MPC", "tab:blue"), ("adaptive", "adaptive MPC", "tab:red"),
-               ("dr", "MPC with disturbance rejection", "tab:green")]
+               ("dr", "MPC with disturbance rejection", "tab:green"),
+               ("adaptive-dr", "adaptive MPC with disturbance rejection", "tab:purple")]
+SPARE_COLORS = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+
+
+def controllers_in(names):
+    """(key, label, colour) of every controller key in names: the known ones in the paper's
+    order with their own colours, then the others sorted by name."""
+    known = [c for c in CONTROLLERS if c[0] in names]
+    others = sorted(set(names) - {c[0] for c in CONTROLLERS})
+    return known + [(key, key, SPARE_COLORS[i % len(SPARE_COLORS)])
+                    for i, key in enumerate(others)]
 
 
 def load(directory, scenario, controller):
@@ -40,12 +62,16 @@ def load(directory, scenario, controller):
 
 
 def runs(directory, scenario):
-    found = []
-    for key, label, color in CONTROLLERS:
-        data = load(directory, scenario, key)
-        if data is not None:
-            found.append((key, label, color, data))
-    return found
+    """[(key, label, colour, columns)] of every DIR/<scenario>_<controller>.csv."""
+    prefix = os.path.join(directory, f"{scenario}_")
+    names = [path[len(prefix):-len(".csv")] for path in glob.glob(glob.escape(prefix) + "*.csv")]
+    return [(key, label, color, load(directory, scenario, key))
+            for key, label, color in controllers_in(names)]
+
+
+def has_parameters(columns):
+    """True when the run's theta columns hold estimates (the adaptive controllers)."""
+    return any(not math.isnan(v) for v in columns.get("theta_1", []))
 
 
 def plot_pulse(directory):
@@ -97,23 +123,37 @@ def plot_added_mass(directory):
         return None
     fig, axes = plt.subplots(2, 2, figsize=(11, 7))
     (position, cart), (parameters, error) = axes
-    for key, label, color, d in data:
+    # The e_r of the controllers differ by orders of magnitude: a logarithmic axis, the largest
+    # drawn first and the smallest on top (with a wider line), so that none hides another.
+    by_peak = sorted(data, key=lambda run: max(run[3]["e_r"]), reverse=True)
+    for order, (key, label, color, d) in enumerate(by_peak):
+        error.plot(d["t"], [max(v, 1e-9) for v in d["e_r"]], color=color, label=label,
+                   zorder=2 + order, linewidth=1.0 + 0.6 * order / max(1, len(by_peak) - 1))
+    adaptive = [run for run in data if has_parameters(run[3])]
+    styles = ["-", "--", ":", "-."]
+    for _, label, color, d in data:
         position.plot(d["t"], d["r_x"], color=color, label=label)
         cart.plot(d["t"], d["x_c"], color=color, label=label)
-        error.plot(d["t"], d["e_r"], color=color, label=label)
-        if key == "adaptive":
-            for i in range(1, 7):
-                parameters.plot(d["t"], d[f"theta_{i}"], label=f"theta_{i}")
+    for index, (key, label, color, d) in enumerate(adaptive):
+        for i in range(1, 7):
+            name = f"theta_{i}" if len(adaptive) == 1 else f"theta_{i} ({key})"
+            # θ colours from a colour map, not the controllers' colours
+            parameters.plot(d["t"], d[f"theta_{i}"], color=plt.cm.viridis((i - 1) / 5.5),
+                            linestyle=styles[index % len(styles)], label=name)
     reference = data[0][3]
     position.plot(reference["t"], reference["r_d_x"], "k--", linewidth=1, label="reference")
     position.set(xlabel="time t [s]", ylabel="sphere position r_x [m]", title="added mass")
     cart.set(xlabel="time t [s]", ylabel="cart position x_c [m]")
-    parameters.set(xlabel="time t [s]", ylabel="estimated theta_i", title="adaptive MPC parameters")
-    error.set(xlabel="time t [s]", ylabel="e_r [m^2]", title="tracking error (cf. Fig. 9)")
+    parameters.set(xlabel="time t [s]", ylabel="estimated theta_i",
+                   title="adaptive MPC parameters" if len(adaptive) == 1 else
+                   "estimated parameters" if adaptive else "no controller estimates theta")
+    error.set(xlabel="time t [s]", ylabel="e_r [m^2]", yscale="log",
+              title="tracking error (cf. Fig. 9)")
     for axis in axes.flat:
         axis.grid(True, alpha=0.3)
     position.legend(fontsize=8)
-    parameters.legend(fontsize=8, ncol=2)
+    if adaptive:
+        parameters.legend(fontsize=7 if len(adaptive) > 1 else 8, ncol=2)
     fig.tight_layout()
     path = os.path.join(directory, "fig10_added_mass.png")
     fig.savefig(path, dpi=120)
