@@ -115,6 +115,10 @@ void BM_FullCycleAdaptive(benchmark::State& state) {
 void BM_FullCycleDr(benchmark::State& state) {
   replay<pendulum::DisturbanceRejectionController>(state, ControllerKind::DisturbanceRejection);
 }
+void BM_FullCycleAdaptiveDr(benchmark::State& state) {
+  replay<pendulum::AdaptiveDisturbanceRejectionController>(
+      state, ControllerKind::AdaptiveDisturbanceRejection);
+}
 
 // float against double for the mpc cycle (KalmanFilter + LinearMpc at the pendulum sizes,
 // the same tuning), replaying the pulse measurements.
@@ -199,10 +203,11 @@ void inputs(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_FullCycleMpc)->Apply(inputs);
 BENCHMARK(BM_FullCycleDr)->Apply(inputs);
 BENCHMARK(BM_FullCycleAdaptive)->Apply(inputs);
+BENCHMARK(BM_FullCycleAdaptiveDr)->Apply(inputs);
 BENCHMARK(BM_MpcCycleScalar<double>)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_MpcCycleScalar<float>)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_ClosedLoop10s)
-    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3}})
     ->ArgNames({"scenario", "controller"})
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(3)

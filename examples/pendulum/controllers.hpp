@@ -70,24 +70,27 @@ struct EstimatorTuning {
   double position_variance = 1e-10;
   /// Process noise of the acceleration-row states z₂ (where eq. 10 and E = B act).
   double rate_variance = 1e-8;
-  /// Random-walk variance of θ₁…θ₄ (the A entries of eq. 10) per sample.
-  double theta_a_variance = 1e-9;
+  /// Random-walk variance of θ₁…θ₄ (the A entries of eq. 10) per sample (chosen by
+  /// pendulum_tuning, as are θ₅, θ₆'s, the initial variance and both q_d).
+  double theta_a_variance = 1e-11;
   /// Random-walk variance of θ₅, θ₆ (the B entries of eq. 10) per sample.
-  double theta_b_variance = 1e-9;
-  /// Initial variance of θ (θ̂₀ = 0).
-  double theta_initial_variance = 1e-6;
+  double theta_b_variance = 1e-11;
+  /// Initial variance of θ (θ̂₀ = 0): 1000 samples of its random walk.
+  double theta_initial_variance = 1e-8;
   /// Leakage σ of θ towards the nominal model per sample (ParameterAugmentedModel::
   /// set_parameter_leakage), a 100 s time constant; 0 is eq. 11's random walk, with which θ̂
   /// drifts for 20 minutes on the added-mass plant and tracking degrades 20× (the soak).
   double theta_leakage = 1e-4;
   /// Random-walk variance of the input disturbance d (m²) per sample.
-  double disturbance_variance = 1e-7;
+  double disturbance_variance = 1e-9;
   /// Random-walk variance of d in the joint estimator of adaptive-dr (m²) per sample.
-  double joint_disturbance_variance = 1e-9;
+  double joint_disturbance_variance = 1e-8;
   /// Keep θ̂ in the constraint set (the Jury stability triangle of each axis' 2×2 block with
   /// radius `stability_radius`, and input gains ≥ `min_input_gain` × nominal) by projecting the
-  /// UKF's estimate after each update (EstimateProjection).
-  bool constrain_parameters = true;
+  /// UKF's estimate after each update (EstimateProjection). Off by the choice of
+  /// pendulum_tuning: at the chosen adaptation speed it changes no training score by more than
+  /// 1 %, and the MPC's model check already refuses every unstable A(θ̂).
+  bool constrain_parameters = false;
   /// Radius of the Jury triangles: every eigenvalue of each axis' block within it.
   double stability_radius = 1.0;
   /// Smallest input gain B(3,1) + θ₅, B(4,2) + θ₆ as a fraction of the nominal one (one-sided:

@@ -28,7 +28,11 @@ struct AddedMass {
   double free_length = 0.10;  ///< ℓ₀ in m, joint to mass, unloaded
   double stiffness = 400.0;   ///< k_s in N/m: static stretch m_a g / k_s ≈ 2.5 cm, axial 3.2 Hz
   double damping = 2.0;       ///< c_s in N s/m along the spring (ζ ≈ 0.05)
-  double transverse_damping = 0.7;  ///< c_t in N s/m across the spring (ζ ≈ 0.04 of the swing)
+  /// c_t in N s/m across the spring: the friction of the universal joint and of the coils that
+  /// flex when the spring swings, ζ = c_t / (2 m_a ω_s) ≈ 0.15 of the 1.4 Hz swing at 1 kg
+  /// (ω_s = √(g/ℓ), ℓ = ℓ₀ + m_a g / k_s), a typical damping ratio of a jointed assembly
+  /// (docs/pendulum.md, "The added mass").
+  double transverse_damping = 2.7;
 };
 
 /// Parameters of the multibody model of eq. 1. Defaults: Table 1 and the documented choices.

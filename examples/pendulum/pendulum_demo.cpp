@@ -205,11 +205,11 @@ int main(int argc, char** argv) {
                 model_length * (1 + options->rod_length_error), options->rod_length_error,
                 model_length);
   }
-  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s\n", "scenario", "controller",
-              "rms e_r", "max e_r", "max defl", "max cart", "cyc mean", "cyc p99", "cyc max",
-              "max QP", "unsolved");
-  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s\n", "", "", "[cm^2]", "[cm^2]",
-              "[cm]", "[cm]", "[us]", "[us]", "[us]", "[iter]", "[cycles]");
+  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "scenario",
+              "controller", "rms e_r", "max e_r", "max defl", "max cart", "cyc mean", "cyc p99",
+              "cyc max", "max QP", "unsolved", "rejected");
+  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "", "", "[cm^2]",
+              "[cm^2]", "[cm]", "[cm]", "[us]", "[us]", "[us]", "[iter]", "[cycles]", "[models]");
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
   for (const auto scenario : options->scenarios) {
@@ -231,11 +231,13 @@ int main(int argc, char** argv) {
       config.seed = options->seed;
       const pendulum::RunResult result = pendulum::run_closed_loop(config, kind);
       const auto& s = result.summary;
-      std::printf("%-11s %-11s %12.4f %12.4f %10.2f %10.2f %9.1f %9.1f %9.1f %7d %8d%s\n",
+      // "rejected": samples whose adapted model the MPC's validity policy refused (it then
+      // predicted with the last accepted one); always 0 for mpc and dr.
+      std::printf("%-11s %-11s %12.4f %12.4f %10.2f %10.2f %9.1f %9.1f %9.1f %7d %8d %8d%s\n",
                   pendulum::to_string(scenario), pendulum::to_string(kind),
                   s.rms_tracking_error * 1e4, s.max_tracking_error * 1e4, s.max_deflection * 100,
                   s.max_cart_travel * 100, s.cycle_mean_us, s.cycle_p99_us, s.cycle_max_us,
-                  s.max_qp_iterations, s.unsolved_cycles,
+                  s.max_qp_iterations, s.unsolved_cycles, s.rejected_models,
                   s.plant_status == ampc::sim::SimStatus::Success ? "" : "  (plant failed)");
       if (s.plant_status != ampc::sim::SimStatus::Success) {
         std::fprintf(

@@ -106,24 +106,39 @@ TEST_CASE("controllers: the mpc controller is the library's KalmanFilter + Linea
 
 TEST_CASE("controllers: adaptive reports θ̂, dr reports d̂, and the cycles allocate nothing") {
   const auto model = nominal_model();
-  const pendulum::ControllerSettings settings;
+  pendulum::ControllerSettings settings;
+  settings.estimator.constrain_parameters = true;  // checked below: θ̂ stays in the set
   const auto adaptive = std::make_unique<pendulum::AdaptiveController>(model, settings);
   const auto dr = std::make_unique<pendulum::DisturbanceRejectionController>(model, settings);
   const auto nominal = std::make_unique<pendulum::NominalController>(model, settings);
+  const auto joint =
+      std::make_unique<pendulum::AdaptiveDisturbanceRejectionController>(model, settings);
+  REQUIRE(joint->ok());
   REQUIRE(adaptive->ok());
   REQUIRE(dr->ok());
   REQUIRE(nominal->ok());
   const auto preview = constant_preview({0.05, 0.05});
-  pendulum::ControlDecision a, d, n;
+  pendulum::ControlDecision a, d, n, j;
   const pendulum::Vector2 y(0.01, -0.02);
   adaptive->step(y, preview, a);  // warm up
+  joint->step(y, preview, j);
   const ampc::test::AllocationScope allocations;
   for (int k = 0; k < 20; ++k) {
     adaptive->step(y, preview, a);
     dr->step(y, preview, d);
     nominal->step(y, preview, n);
+    joint->step(y, preview, j);
   }
   CHECK(allocations.count() == 0);
+  // adaptive-dr estimates both; both θ̂ stay in the constraint set (the projection's invariant).
+  CHECK(j.has_parameters);
+  CHECK(j.has_disturbance);
+  const auto constraints = pendulum::parameter_constraints(
+      ampc::make_acceleration_parameter_model(model), settings.estimator);
+  CHECK(constraints.contains(a.parameters, 1e-9));
+  CHECK(constraints.contains(j.parameters, 1e-9));
+  CHECK(a.estimator_ok);
+  CHECK(j.estimator_ok);
   CHECK(a.has_parameters);
   CHECK_FALSE(a.has_disturbance);
   CHECK(a.parameters.allFinite());
@@ -133,7 +148,7 @@ TEST_CASE("controllers: adaptive reports θ̂, dr reports d̂, and the cycles al
   CHECK(d.disturbance.norm() > 0);
   CHECK_FALSE(n.has_parameters);
   CHECK_FALSE(n.has_disturbance);
-  for (const auto* decision : {&a, &d, &n}) {
+  for (const auto* decision : {&a, &d, &n, &j}) {
     CHECK(decision->solved);
     CHECK(std::string(decision->status) == "Solved");
     CHECK(decision->u.allFinite());

@@ -223,26 +223,31 @@ TEST_CASE("soak: random pulses and the mass switched on and off: finite, SPD, no
   }
 }
 
-TEST_CASE("soak: dr on the added-mass plant loses stability, its outputs stay finite and limited") {
+TEST_CASE("soak: dr and adaptive-dr on the 2 kg added-mass plant stay bounded for 60 s") {
   pendulum::RunConfig config;
   config.scenario = pendulum::Scenario::AddedMass;
+  config.settings.added_mass = 2.0;
   config.settings.duration = 60;
   config.seed = 7;
-  const pendulum::RunResult run =
-      pendulum::run_closed_loop(config, pendulum::ControllerKind::DisturbanceRejection);
-  const pendulum::RunSummary& s = run.summary;
-  const double late_rms = pendulum::rms_tracking_error_after(run, 40);
-  MESSAGE("dr, added mass: plant " << std::string(ampc::sim::to_string(s.plant_status)) << " after "
-                                   << s.samples << " samples, rms e_r over 40..60 s "
-                                   << 1e4 * late_rms << " cm², max cart " << s.max_cart_travel);
-  // The swing of the mass grows into a limit cycle held by the travel limits (documented in
-  // docs/pendulum.md, not hidden): two orders of magnitude above mpc's 0.33 cm² on this plant...
-  REQUIRE(s.plant_status == ampc::sim::SimStatus::Success);
-  CHECK(s.samples == 6000);
-  CHECK(1e4 * late_rms > 30.0);
-  // ...while the controller's outputs stay finite, solved and within the travel limits.
-  const OutputCheck outputs = check_outputs(run);
-  CHECK(outputs.non_finite == 0);
-  CHECK(outputs.out_of_limits == 0);
-  CHECK(s.unsolved_cycles == 0);
+  for (const auto kind : {pendulum::ControllerKind::DisturbanceRejection,
+                          pendulum::ControllerKind::AdaptiveDisturbanceRejection}) {
+    const pendulum::RunResult run = pendulum::run_closed_loop(config, kind);
+    const pendulum::RunSummary& s = run.summary;
+    const double late_rms = pendulum::rms_tracking_error_after(run, 40);
+    MESSAGE(pendulum::to_string(kind)
+            << ", 2 kg: plant " << std::string(ampc::sim::to_string(s.plant_status)) << " after "
+            << s.samples << " samples, rms e_r over 40..60 s " << 1e4 * late_rms
+            << " cm², max cart " << s.max_cart_travel);
+    // With the disturbance random walk chosen by pendulum_tuning (q_d = 1e-9 for dr, 1e-8 for
+    // the joint estimator) d̂ no longer chases the mass's swing: the limit cycle that q_d = 1e-7
+    // produced (≈ 230 cm² at 1 kg) is gone.
+    REQUIRE(s.plant_status == ampc::sim::SimStatus::Success);
+    CHECK(s.samples == 6000);
+    CHECK(1e4 * late_rms < 2.0);
+    const OutputCheck outputs = check_outputs(run);
+    CHECK(outputs.non_finite == 0);
+    CHECK(outputs.out_of_limits == 0);
+    CHECK(s.unsolved_cycles == 0);
+    CHECK(s.max_cart_travel < pendulum::cart_travel_limit);
+  }
 }

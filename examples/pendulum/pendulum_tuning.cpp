@@ -1,0 +1,235 @@
+// The estimator tuning of the pendulum's controllers, chosen by a program instead of by hand
+// per scenario (docs/pendulum.md, "Estimator tuning"). For each estimator knob set of dr,
+// adaptive and adaptive-dr it runs a training set of scenarios that is disjoint from the
+// evaluation scenarios of the demo, the claims test and the fuzzy studies, scores every run
+// against the nominal MPC on the same scenario, and keeps the candidate whose worst score is
+// lowest. `--check` exits 1 unless the chosen values are the defaults of EstimatorTuning.
+#include <pendulum/controllers.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using pendulum::ControllerKind;
+using pendulum::EstimatorTuning;
+using pendulum::RunConfig;
+using pendulum::Scenario;
+
+// A training scenario, its measure of merit and where it is measured.
+struct TrainingCase {
+  const char* name;
+  RunConfig config;
+  double window_start;  // the rms of e_r is taken over t ≥ window_start (tracking cases)
+  bool deflection;      // measure: max deflection (pulse) instead of the windowed rms e_r
+};
+
+// Pulse 7.5 N (the evaluation uses 5 and 10 N), the added mass at 1.25 and 1.75 kg over 30 s
+// (evaluation: 0.5, 1, 1.5, 2 kg over 60 s), and the circle on a plant whose rod is 5 % short
+// (evaluation: −10 % and the nominal plant).
+std::vector<TrainingCase> training_set() {
+  std::vector<TrainingCase> cases;
+  RunConfig pulse;
+  pulse.scenario = Scenario::Pulse;
+  pulse.settings.pulse_amplitude = 7.5;
+  cases.push_back({"pulse 7.5 N", pulse, 0.0, true});
+  for (const double mass : {1.25, 1.75}) {
+    RunConfig added;
+    added.scenario = Scenario::AddedMass;
+    added.settings.added_mass = mass;
+    added.settings.duration = 30;
+    cases.push_back({mass == 1.25 ? "mass 1.25 kg" : "mass 1.75 kg", added, 15.0, false});
+  }
+  RunConfig circle;
+  circle.scenario = Scenario::Circle;
+  circle.plant.rod_length *= 0.95;
+  circle.settings.duration = 20;
+  cases.push_back({"circle, rod -5 %", circle, 5.0, false});
+  for (TrainingCase& c : cases) c.config.record = !c.deflection;
+  return cases;
+}
+
+// The measure of a run; +∞ when the plant failed or the carts reached the travel limit (a loop
+// that only the limits hold is not a candidate).
+double measure(const TrainingCase& c, ControllerKind kind, const EstimatorTuning& tuning) {
+  pendulum::ControllerSettings settings;
+  settings.estimator = tuning;
+  const pendulum::RunResult run = pendulum::run_closed_loop(c.config, kind, settings);
+  const pendulum::RunSummary& s = run.summary;
+  const bool bounded = s.plant_status == ampc::sim::SimStatus::Success &&
+                       s.max_cart_travel < 0.98 * pendulum::cart_travel_limit &&
+                       s.estimator_failures == 0 && s.unsolved_cycles == 0;
+  if (!bounded) return std::numeric_limits<double>::infinity();
+  return c.deflection ? s.max_deflection : pendulum::rms_tracking_error_after(run, c.window_start);
+}
+
+struct Candidate {
+  ControllerKind kind;
+  EstimatorTuning tuning;
+  std::vector<double> ratios{};  // measure / mpc's measure, per training case
+  double worst = 0;
+  double mean = 0;  // printed for information; the choice is by the worst case alone
+};
+
+// The knob grid per controller: dr's disturbance random walk q_d; adaptive's parameter random
+// walk Q_θ with P_θ,0 = 1000 Q_θ; adaptive-dr's joint q_d × Q_θ; for both adaptive ones the
+// projection of θ̂ onto the constraint set on or off (the MPC's model check stays on). Leakage,
+// the set itself and the state noise stay at their documented values.
+std::vector<Candidate> candidates() {
+  std::vector<Candidate> list;
+  const EstimatorTuning base;
+  for (const double qd : {1e-9, 3e-9, 1e-8, 3e-8, 1e-7}) {
+    EstimatorTuning t = base;
+    t.disturbance_variance = qd;
+    list.push_back({ControllerKind::DisturbanceRejection, t});
+  }
+  // Slower than 1e-11 is adaptation switched off: with the leakage σ = 1e-4 the stationary
+  // prior standard deviation of θ, √(Q_θ / 2σ), would fall below 1e-4, 1 % of the model
+  // entries θ corrects (A(3,1) = −0.09, B(3,1) = 0.01).
+  const std::array<double, 3> theta_walks{1e-11, 1e-10, 1e-9};
+  for (const bool constrained : {true, false}) {
+    for (const double qt : theta_walks) {
+      EstimatorTuning t = base;
+      t.theta_a_variance = t.theta_b_variance = qt;
+      t.theta_initial_variance = 1000 * qt;
+      t.constrain_parameters = constrained;
+      list.push_back({ControllerKind::Adaptive, t});
+    }
+    for (const double qd : {1e-9, 1e-8, 1e-7}) {
+      for (const double qt : theta_walks) {
+        EstimatorTuning t = base;
+        t.joint_disturbance_variance = qd;
+        t.theta_a_variance = t.theta_b_variance = qt;
+        t.theta_initial_variance = 1000 * qt;
+        t.constrain_parameters = constrained;
+        list.push_back({ControllerKind::AdaptiveDisturbanceRejection, t});
+      }
+    }
+  }
+  return list;
+}
+
+// Runs every (candidate, case) pair on two threads; each run is independent.
+void evaluate(std::vector<Candidate>& list, const std::vector<TrainingCase>& cases,
+              const std::vector<double>& reference) {
+  const std::size_t jobs = list.size() * cases.size();
+  std::vector<double> values(jobs, 0.0);
+  const auto worker = [&](std::size_t first) {
+    for (std::size_t j = first; j < jobs; j += 2) {
+      values[j] = measure(cases[j % cases.size()], list[j / cases.size()].kind,
+                          list[j / cases.size()].tuning);
+    }
+  };
+  std::thread other(worker, 1);
+  worker(0);
+  other.join();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    list[i].ratios.resize(cases.size());
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      list[i].ratios[c] = values[i * cases.size() + c] / reference[c];
+    }
+    list[i].worst = *std::max_element(list[i].ratios.begin(), list[i].ratios.end());
+    list[i].mean = std::accumulate(list[i].ratios.begin(), list[i].ratios.end(), 0.0) /
+                   static_cast<double>(cases.size());
+  }
+}
+
+// The knob values that differ between candidates of @p kind.
+void print_knobs(ControllerKind kind, const EstimatorTuning& t) {
+  if (kind == ControllerKind::DisturbanceRejection) {
+    std::printf("q_d %-7.0e                     ", t.disturbance_variance);
+  } else if (kind == ControllerKind::Adaptive) {
+    std::printf("Q_th %-7.0e          proj %-3s", t.theta_a_variance,
+                t.constrain_parameters ? "on" : "off");
+  } else {
+    std::printf("q_d %-7.0e Q_th %-7.0e proj %-3s", t.joint_disturbance_variance,
+                t.theta_a_variance, t.constrain_parameters ? "on" : "off");
+  }
+}
+
+bool same_knobs(ControllerKind kind, const EstimatorTuning& a, const EstimatorTuning& b) {
+  switch (kind) {
+    case ControllerKind::DisturbanceRejection:
+      return a.disturbance_variance == b.disturbance_variance;
+    case ControllerKind::Adaptive:
+      return a.theta_a_variance == b.theta_a_variance &&
+             a.theta_initial_variance == b.theta_initial_variance &&
+             a.constrain_parameters == b.constrain_parameters;
+    case ControllerKind::AdaptiveDisturbanceRejection:
+      return a.joint_disturbance_variance == b.joint_disturbance_variance &&
+             a.theta_a_variance == b.theta_a_variance &&
+             a.theta_initial_variance == b.theta_initial_variance &&
+             a.constrain_parameters == b.constrain_parameters;
+    case ControllerKind::Mpc:
+      break;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool check = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--check") {
+      check = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: pendulum_tuning [--check]\n"
+                   "  --check  exit 1 unless the chosen tuning is EstimatorTuning's default\n");
+      return arg == "--help" || arg == "-h" ? 0 : 2;
+    }
+  }
+  const std::vector<TrainingCase> cases = training_set();
+  std::vector<double> reference;
+  for (const TrainingCase& c : cases) reference.push_back(measure(c, ControllerKind::Mpc, {}));
+  std::printf("training case       mpc measure\n");
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    std::printf("%-18s  %.4g %s\n", cases[c].name,
+                cases[c].deflection ? 100 * reference[c] : 1e4 * reference[c],
+                cases[c].deflection ? "cm (max deflection)" : "cm^2 (rms e_r, window)");
+  }
+  if (!std::all_of(reference.begin(), reference.end(),
+                   [](double r) { return std::isfinite(r) && r > 0; })) {
+    std::fprintf(stderr, "pendulum_tuning: the nominal MPC is not bounded on the training set\n");
+    return 1;
+  }
+
+  std::vector<Candidate> list = candidates();
+  evaluate(list, cases, reference);
+  std::printf("\nratio to mpc per training case (inf: not bounded); * chosen (lowest worst case)\n");
+  std::printf("%-12s %-37s", "controller", "knobs");
+  for (const TrainingCase& c : cases) std::printf(" %17s", c.name);
+  std::printf(" %8s %8s\n", "mean", "worst");
+  bool defaults_chosen = true;
+  const EstimatorTuning defaults;
+  for (const ControllerKind kind : pendulum::all_controllers) {
+    if (kind == ControllerKind::Mpc) continue;
+    const Candidate* best = nullptr;
+    for (const Candidate& c : list) {
+      if (c.kind == kind && (best == nullptr || c.worst < best->worst)) best = &c;
+    }
+    for (const Candidate& c : list) {
+      if (c.kind != kind) continue;
+      std::printf("%-12s ", pendulum::to_string(kind));
+      print_knobs(kind, c.tuning);
+      for (const double r : c.ratios) std::printf(" %17.3f", r);
+      std::printf(" %8.3f %8.3f%s\n", c.mean, c.worst, &c == best ? " *" : "");
+    }
+    if (best != nullptr && !same_knobs(kind, best->tuning, defaults)) defaults_chosen = false;
+  }
+  if (check && !defaults_chosen) {
+    std::fprintf(stderr,
+                 "pendulum_tuning: the chosen tuning differs from EstimatorTuning's defaults\n");
+    return 1;
+  }
+  return 0;
+}
