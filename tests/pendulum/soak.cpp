@@ -234,7 +234,7 @@ TEST_CASE("soak: dr and adaptive-dr on the 2 kg added-mass plant stay bounded fo
     const pendulum::RunResult run = pendulum::run_closed_loop(config, kind);
     const pendulum::RunSummary& s = run.summary;
     const double late_rms = pendulum::rms_tracking_error_after(run, 40);
-    MESSAGE(pendulum::to_string(kind)
+    MESSAGE(std::string(pendulum::to_string(kind))
             << ", 2 kg: plant " << std::string(ampc::sim::to_string(s.plant_status)) << " after "
             << s.samples << " samples, rms e_r over 40..60 s " << 1e4 * late_rms
             << " cm², max cart " << s.max_cart_travel);
