@@ -230,7 +230,7 @@ template <int Ne, int Nu, int Ny, typename Scalar>
   return {model.A, model.B, model.C, model.D, L};
 }
 
-/// Outcome of @ref closed_loop_matrix.
+/// Outcome of closed_loop_matrix().
 enum class ClosedLoopStatus {
   Success,            ///< the matrices are built
   InvalidGain,        ///< the UnconstrainedGain's status was not Success
@@ -269,7 +269,7 @@ template <typename Scalar>
 }
 
 /// The linear closed loop of plant, estimator and unconstrained MPC (see
-/// @ref closed_loop_matrix): \f$z_{k+1} = \Phi z_k + G_r Y_d\f$.
+/// closed_loop_matrix()): \f$z_{k+1} = \Phi z_k + G_r Y_d\f$.
 template <typename Scalar = double>
 struct ClosedLoop {
   /// Success, or why the matrices are empty and the radius NaN.
@@ -306,8 +306,8 @@ struct ClosedLoop {
 /// With \f$\Lambda = I - L C_e\f$, \f$E_1 = L C_p\f$, \f$E_2 = \Lambda A_e\f$,
 /// \f$E_3 = \Lambda B_e + L (D_p - D_e)\f$, \f$K_e = [K_x\ K_d]\f$ and
 /// \f$U_i = -K_e E_i\f$ (\f$U_3 = I - K_u - K_e E_3\f$):
-/// \f[\Phi = \begin{bmatrix} A_p + B_p U_1 & B_p U_2 & B_p U_3\\ E_1 & E_2 & E_3\\
-///     U_1 & U_2 & U_3 \end{bmatrix},\qquad
+/// \f[\Phi = \begin{bmatrix} A_p + B_p U_1 & B_p U_2 & B_p U_3
+///     \\ E_1 & E_2 & E_3 \\ U_1 & U_2 & U_3 \end{bmatrix},\qquad
 ///     G_r = \begin{bmatrix} B_p K_r\\ 0\\ K_r \end{bmatrix}.\f]
 /// The state is a plain iteration variable: \f$z_0\f$ = [plant state, `kf.state()` before the
 /// first step, the initial u_{k−1}] reproduces a simulation step for step as long as no limit

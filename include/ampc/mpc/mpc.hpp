@@ -6,6 +6,7 @@
 
 #include <ampc/mpc/adaptive_mpc.hpp>
 #include <ampc/mpc/adaptive_offset_free_mpc.hpp>
+#include <ampc/mpc/closed_loop_analysis.hpp>
 #include <ampc/mpc/condensing.hpp>
 #include <ampc/mpc/constraints.hpp>
 #include <ampc/mpc/linear_mpc.hpp>
