@@ -4,6 +4,8 @@
 // benchmarks that include controllers.hpp link this one object instead of each repeating it.
 #include <pendulum/controllers.hpp>
 
+#include <limits>
+
 namespace pendulum {
 
 namespace {
@@ -209,6 +211,46 @@ void AdaptiveDisturbanceRejectionController::step(const Vector2& y,
   decision.has_disturbance = true;
   decision.disturbance = d;
   u_prev_ = answer.u;
+}
+
+double linear_loop_radius(ControllerKind kind, const ControllerSettings& settings,
+                          const Parameters& plant) {
+  constexpr double failed = std::numeric_limits<double>::quiet_NaN();
+  const auto model = make_prediction_model(settings.model_parameters, outer_sample_time);
+  const auto truth = make_prediction_model(plant, outer_sample_time);
+  if (!model || !truth) return failed;
+  const auto& nominal = model.system.discrete;
+  const EstimatorTuning& t = settings.estimator;
+  const auto radius = [&](const auto& mpc, auto& kf) {
+    if (!ampc::succeeded(kf.use_steady_state_gain(1000))) return failed;
+    const auto loop = ampc::closed_loop_matrix(
+        ampc::closed_loop_plant(truth.system.discrete),
+        ampc::closed_loop_estimator(kf.model(), kf.steady_state_gain()),
+        ampc::unconstrained_gain(mpc));
+    return loop ? loop.spectral_radius : failed;
+  };
+  if (kind == ControllerKind::Mpc || kind == ControllerKind::Adaptive) {
+    const auto mpc = std::make_unique<NominalMpc>();
+    ampc::KalmanFilter<4, 2, 2> kf;
+    if (mpc->configure(nominal, settings.mpc) != ampc::MpcStatus::Success ||
+        !ampc::succeeded(kf.configure(nominal, state_process_noise(t), measurement_noise(t)))) {
+      return failed;
+    }
+    return radius(*mpc, kf);
+  }
+  const double qd = kind == ControllerKind::DisturbanceRejection ? t.disturbance_variance
+                                                                 : t.joint_disturbance_variance;
+  const ampc::Matrix<4, 2> E = nominal.B;
+  const auto mpc = std::make_unique<OffsetFreeMpc>();
+  ampc::KalmanFilter<6, 2, 2> kf;
+  const ampc::Matrix<6, 6> q = ampc::augmented_covariance(
+      state_process_noise(t), ampc::Matrix<2, 2>(qd * ampc::Matrix<2, 2>::Identity()));
+  if (mpc->configure(nominal, E, settings.mpc) != ampc::MpcStatus::Success ||
+      !ampc::succeeded(
+          kf.configure(ampc::augment_with_disturbance(nominal, E), q, measurement_noise(t)))) {
+    return failed;
+  }
+  return radius(*mpc, kf);
 }
 
 RunResult run_closed_loop(const RunConfig& config, ControllerKind kind,

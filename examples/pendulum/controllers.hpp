@@ -292,6 +292,15 @@ template <typename Use>
   return std::nullopt;
 }
 
+/// Spectral radius of the *unconstrained* linear loop (`ampc::closed_loop_matrix`) of
+/// controller @p kind, with its Kalman filter at the steady-state gain, around the linear plant
+/// `make_prediction_model(plant)` (carts that follow their set-points exactly; no friction, lag
+/// or added mass): below 1 the loop is stable while no limit is active. The adaptive kinds are
+/// taken at θ̂ = 0, where adaptive is mpc and adaptive-dr is dr with the joint q_d. NaN when a
+/// model or a setup fails.
+[[nodiscard]] double linear_loop_radius(ControllerKind kind, const ControllerSettings& settings,
+                                        const Parameters& plant);
+
 /// Runs @p config's scenario with the controller @p kind (see @ref with_controller).
 /// Thread-safe: no global state, every run owns its plant, encoders and controller.
 /// A setup failure returns a result with `plant_status = InvalidOptions` and no samples.

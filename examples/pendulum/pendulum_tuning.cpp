@@ -3,7 +3,9 @@
 // adaptive and adaptive-dr it runs a training set of scenarios that is disjoint from the
 // evaluation scenarios of the demo, the claims test and the fuzzy studies, scores every run
 // against the nominal MPC on the same scenario, and keeps the candidate whose worst score is
-// lowest. `--check` exits 1 unless the chosen values are the defaults of EstimatorTuning.
+// lowest; a candidate whose unconstrained linear loop is not stable for rod lengths ±15 % of
+// the model's (ampc::closed_loop_matrix) is excluded. `--check` exits 1 unless the chosen values
+// are the defaults of EstimatorTuning.
 #include <pendulum/controllers.hpp>
 
 #include <algorithm>
@@ -116,6 +118,26 @@ std::vector<Candidate> candidates() {
   return list;
 }
 
+// The plant family of the robust-stability check: rod lengths (1 + F) × the model's.
+constexpr std::array<double, 7> rod_errors{-0.15, -0.1, -0.05, 0.0, 0.05, 0.1, 0.15};
+
+// The largest spectral radius of the candidate's unconstrained linear loop over the rod family
+// (pendulum::linear_loop_radius: the adaptive kinds at θ̂ = 0).
+double worst_loop_radius(ControllerKind kind, const EstimatorTuning& tuning,
+                         std::array<double, rod_errors.size()>* per_plant = nullptr) {
+  pendulum::ControllerSettings settings;
+  settings.estimator = tuning;
+  double worst = 0;
+  for (std::size_t i = 0; i < rod_errors.size(); ++i) {
+    pendulum::Parameters plant;
+    plant.rod_length *= 1 + rod_errors[i];
+    const double r = pendulum::linear_loop_radius(kind, settings, plant);
+    if (per_plant != nullptr) (*per_plant)[i] = r;
+    worst = std::isnan(r) ? std::numeric_limits<double>::infinity() : std::max(worst, r);
+  }
+  return worst;
+}
+
 // Runs every (candidate, case) pair on two threads; each run is independent.
 void evaluate(std::vector<Candidate>& list, const std::vector<TrainingCase>& cases,
               const std::vector<double>& reference) {
@@ -136,6 +158,10 @@ void evaluate(std::vector<Candidate>& list, const std::vector<TrainingCase>& cas
       list[i].ratios[c] = values[i * cases.size() + c] / reference[c];
     }
     list[i].worst = *std::max_element(list[i].ratios.begin(), list[i].ratios.end());
+    // Not a candidate unless its linear loop is stable for the whole rod family.
+    if (!(worst_loop_radius(list[i].kind, list[i].tuning) < 1.0)) {
+      list[i].worst = std::numeric_limits<double>::infinity();
+    }
     list[i].mean = std::accumulate(list[i].ratios.begin(), list[i].ratios.end(), 0.0) /
                    static_cast<double>(cases.size());
   }
@@ -225,6 +251,30 @@ int main(int argc, char** argv) {
       std::printf(" %8.3f %8.3f%s\n", c.mean, c.worst, &c == best ? " *" : "");
     }
     if (best != nullptr && !same_knobs(kind, best->tuning, defaults)) defaults_chosen = false;
+  }
+  std::printf(
+      "\nspectral radius of the unconstrained linear loop (carts ideal) over the rod family\n"
+      "L_r = (1 + F) x the model's; adaptive kinds at theta = 0 (adaptive = mpc); >= 1 excludes\n");
+  std::printf("%-12s %-12s", "controller", "q_d");
+  for (const double f : rod_errors) std::printf("  F=%+5.2f", f);
+  std::printf("\n");
+  const auto print_radii = [](ControllerKind kind, const EstimatorTuning& t, double qd) {
+    std::array<double, rod_errors.size()> radii{};
+    static_cast<void>(worst_loop_radius(kind, t, &radii));
+    std::printf("%-12s ", pendulum::to_string(kind));
+    if (qd > 0) {
+      std::printf("%-12.0e", qd);
+    } else {
+      std::printf("%-12s", "-");
+    }
+    for (const double r : radii) std::printf("  %7.5f", r);
+    std::printf("\n");
+  };
+  print_radii(ControllerKind::Mpc, defaults, 0);
+  for (const double qd : {1e-9, 1e-8, 1e-7}) {
+    EstimatorTuning t = defaults;
+    t.disturbance_variance = qd;
+    print_radii(ControllerKind::DisturbanceRejection, t, qd);
   }
   if (check && !defaults_chosen) {
     std::fprintf(stderr,
