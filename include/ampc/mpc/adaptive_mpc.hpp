@@ -24,7 +24,7 @@ namespace ampc {
 /// (on by default: spectral radius below 1 + 1e-4, optional box around the nominal model). A
 /// rejected model is not used: the step predicts with the last accepted model (its H and
 /// factorization are kept), returns Success if the QP solves, and reports the rejection in
-/// `MpcResult::model_check`; @ref rejected_models counts them. An estimator that fits a force
+/// `MpcResult::model_check`; `rejected_models()` counts them. An estimator that fits a force
 /// pulse as parameters thus cannot make the MPC predict with an unstable model.
 ///
 /// With A, B equal to the configured model every step gives exactly the @ref LinearMpc result.
