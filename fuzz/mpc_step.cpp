@@ -6,12 +6,21 @@
 // within [u_min, u_max] and one move [du_min, du_max] from u_prev; a failure with a finite
 // u_prev inside the box returns the safe input, which satisfies both limits too; step
 // allocates nothing.
+// The adaptive MPC's model validity guard (appended bytes of a round): the adapted model may be
+// made unstable, non-finite or overflowing, and the policy disabled, replaced by a random one
+// (valid or not) or given a box. Contract: a non-finite model is InvalidModel (NonFinite); a
+// rejected model (Unstable, OutsideBox) is counted and gives exactly the step of the LinearMpc
+// configured with the same nominal model in the same round; the nominal model always passes
+// its own check; the radius bound is finite and positive; an accepted model becomes the
+// fallback.
 #include <ampc/mpc/mpc.hpp>
 
 #include <fuzz_input.hpp>
 #include <fuzz_support.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <utility>
 
 namespace {
@@ -61,6 +70,53 @@ void check_step(const Result& r, const Tuning& tuning, const ampc::Vector<Nu>& u
       "u within one move of u_prev");
 }
 
+/// The contract of the model validity guard for one adaptive step, the first since its
+/// configure (one step per round), beside the LinearMpc configured with the same nominal model.
+template <typename Result>
+void check_guard(const Adaptive& adaptive, const Result& r, const Result& r_linear,
+                 const Linear::Model& model, const ampc::Matrix<Nx, Nx>& A,
+                 const ampc::Matrix<Nx, Nu>& B, bool configured, bool linear_configured,
+                 long rejected_before) {
+  const char* verbose = std::getenv("AMPC_FUZZ_VERBOSE");
+  if (verbose != nullptr) {
+    std::fprintf(stderr, "adaptive: %s, model %s, rejected %ld, bound %g\n",
+                 ampc::to_string(r.status), ampc::to_string(r.model_check),
+                 adaptive.rejected_models(), adaptive.model_radius_bound());
+  }
+  if (!configured) return;
+  require(ampc::fuzz::is_named(ampc::to_string(r.model_check)), "model check named");
+  const double bound = adaptive.model_radius_bound();
+  require(std::isfinite(bound) && bound > 0, "radius bound finite and positive");
+  require(adaptive.validity_policy().check(model.A, model.B, model.A, model.B, bound) ==
+              ampc::ModelCheck::Accepted,
+          "the nominal model passes its own check");
+  require(adaptive.accepted_A().allFinite() && adaptive.accepted_B().allFinite(),
+          "the fallback model is finite");
+  const bool finite = A.allFinite() && B.allFinite();
+  if (!finite) {
+    require(
+        r.status == ampc::MpcStatus::InvalidModel && r.model_check == ampc::ModelCheck::NonFinite,
+        "a non-finite model is InvalidModel (NonFinite)");
+  }
+  const bool rejected =
+      r.model_check == ampc::ModelCheck::Unstable || r.model_check == ampc::ModelCheck::OutsideBox;
+  require(adaptive.rejected_models() == rejected_before + (rejected ? 1 : 0),
+          "rejected models are counted");
+  if (rejected) {
+    // Configured this round with the nominal model, never accepted another: the fallback is
+    // the nominal model, and the step is the LinearMpc's step bit for bit.
+    require(adaptive.accepted_A() == model.A && adaptive.accepted_B() == model.B,
+            "the fallback after configure is the nominal model");
+    require(linear_configured, "LinearMpc configured like the adaptive one");
+    require(r.status == r_linear.status && r.u == r_linear.u && r.delta_u == r_linear.delta_u,
+            "a rejected model gives the LinearMpc step of the fallback model");
+  }
+  if (r.model_check == ampc::ModelCheck::Accepted && r.status == ampc::MpcStatus::Success) {
+    require(adaptive.accepted_A() == A && adaptive.accepted_B() == B,
+            "an accepted model becomes the fallback");
+  }
+}
+
 /// The three controllers, kept from round to round within an input.
 struct Controllers {
   Linear linear;
@@ -101,8 +157,50 @@ void configure_and_step(FuzzInput& in, Controllers& controllers) {
   for (int j = 0; j < Ny * P; ++j) y_ref(j) = level + slope * j;
   ampc::Vector<Nu> u_prev;
   u_prev(0) = in.choice(2) == 0 ? u_centre + in.number(1.0) * u_width : maybe_special(in, 2.0);
-  const ampc::Matrix<Nx, Nx> A_adapted = model.A + matrix<Nx, Nx>(in, 0.05);
-  const ampc::Matrix<Nx, Nu> B_adapted = model.B + matrix<Nx, Nu>(in, 0.2);
+  ampc::Matrix<Nx, Nx> A_adapted = model.A + matrix<Nx, Nx>(in, 0.05);
+  ampc::Matrix<Nx, Nu> B_adapted = model.B + matrix<Nx, Nu>(in, 0.2);
+
+  // The validity guard; an exhausted input reads 0 everywhere: default policy, model as above.
+  Adaptive::ValidityPolicy policy = adaptive.validity_policy();
+  bool replace_policy = false;
+  switch (in.choice(8)) {
+    case 1:  // unstable: A scaled by 1.01–3.5
+      A_adapted *= 1.01 + std::abs(in.number(2.5));
+      break;
+    case 2:  // a NaN/Inf/huge entry in A or B
+      if (in.choice(2) == 0) {
+        A_adapted(in.choice(Nx * Nx)) = in.value(1e300);
+      } else {
+        B_adapted(in.choice(Nx * Nu)) = in.value(1e300);
+      }
+      break;
+    case 3:  // overflowing prediction from a finite model
+      B_adapted *= 1e200;
+      break;
+    case 4:  // policy disabled
+      policy.enabled = in.choice(2) == 0;
+      replace_policy = true;
+      break;
+    case 5:  // random policy, possibly invalid, with a box
+      policy.enabled = in.choice(4) != 0;
+      policy.max_spectral_radius = maybe_special(in, 2.0);
+      for (int i = 0; i < Nx * Nx; ++i) policy.max_state_deviation(i) = maybe_special(in, 0.1);
+      for (int i = 0; i < Nx * Nu; ++i) policy.max_input_deviation(i) = maybe_special(in, 0.3);
+      replace_policy = true;
+      break;
+    default:
+      break;
+  }
+  if (replace_policy) {
+    const Adaptive::ValidityPolicy before = adaptive.validity_policy();
+    const bool taken = adaptive.set_validity_policy(policy);
+    require(taken == policy.is_valid(), "set_validity_policy takes exactly the valid policies");
+    if (!taken) {
+      require(adaptive.validity_policy().max_spectral_radius == before.max_spectral_radius &&
+                  adaptive.validity_policy().enabled == before.enabled,
+              "a refused policy changes nothing");
+    }
+  }
 
   ampc::fuzz::AllocationScope allocations;
   const auto& r_linear = linear.step(x, y_ref, u_prev);
@@ -114,10 +212,13 @@ void configure_and_step(FuzzInput& in, Controllers& controllers) {
   require(allocations.count() == 0, "OffsetFreeMpc::step allocates nothing");
   check_step(r_offset_free, tuning, u_prev, offset_free_ok);
 
+  const long rejected_before = adaptive.rejected_models();
   allocations = ampc::fuzz::AllocationScope{};
   const auto& r_adaptive = adaptive.step(A_adapted, B_adapted, x, y_ref, u_prev);
   require(allocations.count() == 0, "AdaptiveMpc::step allocates nothing");
   check_step(r_adaptive, tuning, u_prev, adaptive_ok);
+  check_guard(adaptive, r_adaptive, r_linear, model, A_adapted, B_adapted, adaptive_ok, linear_ok,
+              rejected_before);
 }
 
 }  // namespace

@@ -81,5 +81,42 @@ TEST_CASE_TEMPLATE("estimation hot paths allocate nothing", Scalar, double, floa
             failures += a.allFinite() && b.allFinite() ? 0 : 1;
           }) == 0);
   }
+  SUBCASE("EstimateProjection of the 10-state estimate onto the Jury triangle of one axis") {
+    const auto model = ampc::make_acceleration_parameter_model(sys);
+    const auto jury = ampc::jury_triangle(model, 0, 2);
+    REQUIRE(jury.affine);
+    ampc::EstimateProjection<10, 3, Scalar> projection;
+    REQUIRE(projection.configure(ampc::on_parameters<4>(jury.rows)) == EstimationStatus::Success);
+    ampc::Vector<10, Scalar> outside = ampc::Vector<10, Scalar>::Zero();
+    outside(4) = Scalar(0.8);  // θ₁ beyond the triangle
+    ampc::Vector<10, Scalar> nan_estimate = outside;
+    nan_estimate(0) = std::numeric_limits<Scalar>::quiet_NaN();
+    const ampc::Matrix<10, 10, Scalar> P = Scalar(0.01) * ampc::Matrix<10, 10, Scalar>::Identity();
+    int active = 0;
+    EstimationStatus bad = EstimationStatus::Success;
+    CHECK(allocations_in([&] {
+            for (int k = 0; k < 10; ++k) {
+              count_failure(projection.project(outside, P));
+              active += projection.active_rows();
+              count_failure(projection.project(ampc::Vector<10, Scalar>::Zero(), P));  // inside
+            }
+            bad = projection.project(nan_estimate, P);
+          }) == 0);
+    CHECK(active >= 10);  // every projection of the outside estimate moved it
+    CHECK(bad == EstimationStatus::NumericalFailure);
+    // The empty set and a non-positive-definite P: statuses, no allocation either.
+    ampc::LinearConstraints<3, 10, Scalar> empty;
+    empty.G(0, 4) = Scalar(1);
+    empty.G(1, 4) = Scalar(-1);
+    empty.h << Scalar(-1), Scalar(-1), ampc::infinity<Scalar>;
+    REQUIRE(projection.configure(empty) == EstimationStatus::Success);
+    EstimationStatus infeasible = EstimationStatus::Success, indefinite = EstimationStatus::Success;
+    CHECK(allocations_in([&] {
+            infeasible = projection.project(outside, P);
+            indefinite = projection.project(outside, -P);
+          }) == 0);
+    CHECK(infeasible == EstimationStatus::ConstraintsInfeasible);
+    CHECK(indefinite == EstimationStatus::CovarianceNotPositiveDefinite);
+  }
   CHECK(failures == 0);
 }

@@ -162,3 +162,65 @@ TEST_CASE("ParameterAugmentedModel: leakage decays θ; without excitation its va
   }
   CHECK(Model::parameters(ukf.state()).norm() <= 1e-30);  // zero up to the sigma points' round-off
 }
+
+TEST_CASE("with_disturbance: the joint model [x; d; θ] of eq. 8–17") {
+  ampc::DiscreteStateSpace<2, 1, 1> nominal;
+  nominal.A << 0.9, 0.1, -0.2, 0.8;
+  nominal.B << 0.5, 1.0;
+  nominal.C << 1.0, 0.3;
+  nominal.D << 0.2;
+  nominal.dt = 0.05;
+  ampc::ParameterAugmentedModel<2, 1, 1, 2> model(nominal);
+  ampc::Matrix<2, 2> a1, a2;
+  a1 << 0.0, 0.0, 1.0, 0.0;
+  a2 << 0.3, -0.1, 0.2, 0.4;
+  REQUIRE(model.set_structure(0, a1, ampc::Matrix<2, 1>(0.0, 1.0)));
+  REQUIRE(model.set_structure(1, a2, ampc::Matrix<2, 1>(-0.5, 0.25)));
+  REQUIRE(model.set_parameter_leakage(0.01));
+  const ampc::Matrix<2, 1> E(0.3, -0.2);
+  const auto joint = ampc::with_disturbance(model, E);
+  using Joint = std::decay_t<decltype(joint)>;
+  static_assert(Joint::num_states == 3 && Joint::num_parameters == 2 &&
+                Joint::num_augmented_states == 5);
+
+  const ampc::Vector<2> x(0.7, -1.1);
+  const double d = 0.4;
+  const ampc::Vector<2> theta(0.05, -0.3);
+  const ampc::Vector<1> u(0.6);
+  ampc::Vector<5> xe;
+  xe << x, d, theta;
+  // By hand: A(θ) = A + θ₁A₁ + θ₂A₂, B(θ) = B + θ₁B₁ + θ₂B₂.
+  ampc::Matrix<2, 2> a_theta;
+  a_theta << 0.9 + 0.3 * theta(1), 0.1 - 0.1 * theta(1),  //
+      -0.2 + theta(0) + 0.2 * theta(1), 0.8 + 0.4 * theta(1);
+  const ampc::Vector<2> b_theta(0.5 - 0.5 * theta(1), 1.0 + theta(0) + 0.25 * theta(1));
+  ampc::Vector<5> expected;
+  expected << a_theta * x + b_theta * u(0) + E * d, d, (1.0 - 0.01) * theta;
+  CHECK((joint.next_state(xe, u) - expected).norm() <= 1e-15);
+  CHECK((joint.process()(xe, u) - expected).norm() <= 1e-15);
+  // y = C x + D u: d does not enter the output directly.
+  CHECK(std::abs(joint.output(xe, u)(0) - (0.7 + 0.3 * -1.1 + 0.2 * 0.6)) <= 1e-15);
+
+  // A(θ) = [A(θ) E; 0 1], B(θ) = [B(θ); 0], the structure only on the x rows.
+  const ampc::Matrix<3, 3> A_joint = joint.A(theta);
+  CHECK((A_joint.topLeftCorner<2, 2>() - a_theta).norm() <= 1e-15);
+  CHECK(A_joint.topRightCorner<2, 1>() == E);
+  CHECK(A_joint.bottomLeftCorner<1, 2>().isZero(0));
+  CHECK(A_joint(2, 2) == 1.0);
+  CHECK((joint.B(theta).topRows<2>() - b_theta).norm() <= 1e-15);
+  CHECK(joint.B(theta)(2, 0) == 0.0);
+  for (int i = 0; i < 2; ++i) {
+    CAPTURE(i);
+    CHECK(joint.state_structure(i).topLeftCorner<2, 2>() == model.state_structure(i));
+    CHECK(joint.state_structure(i).rightCols<1>().isZero(0));
+    CHECK(joint.state_structure(i).bottomRows<1>().isZero(0));
+    CHECK(joint.input_structure(i).topRows<2>() == model.input_structure(i));
+    CHECK(joint.input_structure(i)(2, 0) == 0.0);
+  }
+  CHECK(joint.parameter_leakage() == 0.01);
+  CHECK(joint.nominal().C == ampc::Matrix<1, 3>(1.0, 0.3, 0.0));
+  CHECK(joint.nominal().D == nominal.D);
+  CHECK(joint.nominal().dt == nominal.dt);
+  CHECK(Joint::parameters(xe) == theta);
+  CHECK(Joint::state(xe) == ampc::Vector<3>(0.7, -1.1, 0.4));
+}

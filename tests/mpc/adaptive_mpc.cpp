@@ -123,7 +123,7 @@ TEST_CASE("AdaptiveMpc with the true θ removes the model-mismatch error of the 
   CHECK((y_adaptive - target).norm() <= 1e-6);
 }
 
-TEST_CASE("AdaptiveMpc: non-finite or overflowing models give InvalidModel and the safe input") {
+TEST_CASE("AdaptiveMpc: non-finite models give InvalidModel; overflowing ones are rejected") {
   const auto sys = ampc::test::pendulum_model<double>(0.01, true);
   using Mpc = ampc::AdaptiveMpc<4, 2, 2, P, M>;
   const auto mpc = std::make_unique<Mpc>();
@@ -136,13 +136,25 @@ TEST_CASE("AdaptiveMpc: non-finite or overflowing models give InvalidModel and t
   A_nan(2, 0) = std::numeric_limits<double>::quiet_NaN();
   const auto& r1 = mpc->step(A_nan, sys.B, x, y_ref, u);
   CHECK(r1.status == ampc::MpcStatus::InvalidModel);
+  CHECK(r1.model_check == ampc::ModelCheck::NonFinite);
   CHECK(r1.u == u);
   CHECK(r1.predicted_outputs.allFinite());
-  const auto& r2 = mpc->step(1e10 * sys.A, sys.B, x, y_ref, u);  // (1e10)^70 overflows
-  CHECK(r2.status == ampc::MpcStatus::InvalidModel);
-  CHECK(r2.u == u);
-  CHECK(r2.predicted_outputs.allFinite());
-  const auto& r3 = mpc->step(sys.A, sys.B, x, y_ref, u);
-  CHECK(r3.status == ampc::MpcStatus::Success);
-  CHECK(r3.u.allFinite());
+  // 1e10·A is finite but (1e10)^70 overflows the prediction. Under the default validity policy
+  // its spectral radius (1e10) rejects it before the prediction is built: the step predicts
+  // with the nominal model and succeeds (tests/mpc/model_validity.cpp checks that result).
+  const auto& r2 = mpc->step(1e10 * sys.A, sys.B, x, y_ref, u);
+  CHECK(r2.model_check == ampc::ModelCheck::Unstable);
+  CHECK(r2.status == ampc::MpcStatus::Success);
+  CHECK(r2.u.allFinite());
+  // With the policy disabled (the paper's eq. 8–10 as written) the overflow is InvalidModel.
+  Mpc::ValidityPolicy off;
+  off.enabled = false;
+  REQUIRE(mpc->set_validity_policy(off));
+  const auto& r3 = mpc->step(1e10 * sys.A, sys.B, x, y_ref, u);
+  CHECK(r3.status == ampc::MpcStatus::InvalidModel);
+  CHECK(r3.u == u);
+  CHECK(r3.predicted_outputs.allFinite());
+  const auto& r4 = mpc->step(sys.A, sys.B, x, y_ref, u);
+  CHECK(r4.status == ampc::MpcStatus::Success);
+  CHECK(r4.u.allFinite());
 }

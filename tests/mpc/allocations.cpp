@@ -1,5 +1,6 @@
 // Every step of the three controllers is allocation-free (global new counter and
-// EIGEN_RUNTIME_NO_MALLOC), on the solved path and on the failure paths, double and float.
+// EIGEN_RUNTIME_NO_MALLOC), on the solved path and on the failure paths (for AdaptiveMpc also
+// rejected, non-finite and overflowing models), double and float.
 #define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
                                  // all TUs
 
@@ -98,6 +99,40 @@ TEST_CASE_TEMPLATE("LinearMpc, OffsetFreeMpc, AdaptiveMpc: step is allocation-fr
             },
             iterations) == 0);
   CHECK(iterations > 0);
+
+  // The model validity policy: rejected (unstable) models predict with the last accepted one,
+  // a non-finite model fails and an overflowing one restores the last accepted model; none of
+  // these paths allocates.
+  const ampc::Matrix<4, 4, Scalar> unstable = Scalar(1.01) * sys.A;  // ρ = 1.01
+  CHECK(count_allocations(
+            sys,
+            [&](const auto& x, const auto& y, const auto& u) -> const auto& {
+              return adaptive->step(unstable, sys.B, x, y, u);
+            },
+            iterations) == 0);
+  CHECK(adaptive->rejected_models() >= 31);
+  CHECK(adaptive->result().model_check == ampc::ModelCheck::Unstable);
+  ampc::Matrix<4, 4, Scalar> nan_model = sys.A;
+  nan_model(2, 0) = std::numeric_limits<Scalar>::quiet_NaN();
+  // ΘᵀQΘ overflows (B ≈ 1e-6·max, in double and float).
+  const ampc::Matrix<4, 2, Scalar> overflowing =
+      (Scalar(1e-6) * std::numeric_limits<Scalar>::max()) * sys.B;
+  const ampc::Vector<4, Scalar> x0 = ampc::Vector<4, Scalar>::Constant(Scalar(0.01));
+  const auto y0 = ampc::constant_reference<P>(ampc::Vector<2, Scalar>(Scalar(0.3), Scalar(0)));
+  const ampc::Vector<2, Scalar> u0 = ampc::Vector<2, Scalar>::Zero();
+  ampc::MpcStatus statuses[3] = {};
+  {
+    const ampc::test::AllocationScope scope;
+    Eigen::internal::set_is_malloc_allowed(false);
+    statuses[0] = adaptive->step(nan_model, sys.B, x0, y0, u0).status;
+    statuses[1] = adaptive->step(sys.A, overflowing, x0, y0, u0).status;
+    statuses[2] = adaptive->step(unstable, sys.B, x0, y0, u0).status;
+    Eigen::internal::set_is_malloc_allowed(true);
+    CHECK(scope.count() == 0);
+  }
+  CHECK(statuses[0] == ampc::MpcStatus::InvalidModel);
+  CHECK(statuses[1] == ampc::MpcStatus::InvalidModel);
+  CHECK(statuses[2] == ampc::MpcStatus::Success);
 
   // Soft output limits (constraint horizon 10): the larger QP is allocation-free too.
   auto soft_tuning = tuning;

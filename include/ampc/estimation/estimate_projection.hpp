@@ -10,6 +10,9 @@
 #include <ampc/estimation/parameter_constraints.hpp>
 #include <ampc/qp/active_set_solver.hpp>
 
+#include <cmath>
+#include <limits>
+
 namespace ampc {
 
 /// Projects an estimate \f$(\hat z, P)\f$ onto \f$\{z : G z \le h\}\f$ in the covariance-weighted
@@ -53,8 +56,9 @@ class EstimateProjection {
 
   /// Projects (ẑ, P); the result is @ref projected (ẑ itself when it satisfies every row).
   /// @param z N estimate, finite; @param P N×N covariance, symmetric positive definite
-  /// @return Success; NotConfigured; NumericalFailure (non-finite ẑ or P, or the solver did not
-  ///         converge); CovarianceNotPositiveDefinite; ConstraintsInfeasible (the set is
+  /// @return Success; NotConfigured; NumericalFailure (non-finite ẑ or P, the solver did not
+  ///         converge, or its point violates a row by more than √ε relative);
+  ///         CovarianceNotPositiveDefinite; ConstraintsInfeasible (the set is
   ///         empty). On failure @ref projected is ẑ when finite, else zero.
   [[nodiscard]] EstimationStatus project(const StateVector& z, const Covariance& P) noexcept {
     active_rows_ = 0;
@@ -78,6 +82,24 @@ class EstimateProjection {
     }
     const StateVector moved = z + llt.matrixL() * qp.x;
     if (!moved.allFinite()) return EstimationStatus::NumericalFailure;
+    // Re-check the solver's answer on the original rows: a row whose norm overflows (entries
+    // near the largest finite value) escapes the solver's scaled violation test, and it then
+    // reported Solved at a point violating another row by 1.06 (found by fuzzing). Allowed:
+    // √ε relative to the row's size at ẑ and z̃; +∞ rows pass (−∞ ≤ anything).
+    const Vector<Nc, Scalar> residual = constraints_.G * moved - constraints_.h;
+    const Scalar size = z.cwiseAbs().maxCoeff() + moved.cwiseAbs().maxCoeff();
+    const Scalar relative = std::sqrt(std::numeric_limits<Scalar>::epsilon());
+    for (int i = 0; i < Nc; ++i) {
+      // (‖G_i‖₁ and the size may overflow to +∞; ∞ times a zero one would be NaN.)
+      const Scalar row_norm = constraints_.G.row(i).cwiseAbs().sum();
+      const Scalar row_size =
+          row_norm > Scalar(0) && size > Scalar(0) ? row_norm * size : Scalar(0);
+      const Scalar allowed = relative * (Scalar(1) + std::abs(constraints_.h(i)) + row_size);
+      if (!(residual(i) <= allowed)) {
+        solver_.reset();
+        return EstimationStatus::NumericalFailure;
+      }
+    }
     projected_ = moved;
     active_rows_ = qp.active_constraints;
     return EstimationStatus::Success;

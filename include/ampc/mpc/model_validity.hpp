@@ -7,11 +7,13 @@
 #include <ampc/core/stability.hpp>
 #include <ampc/core/types.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ampc {
 
-/// Outcome of the validity check of an adapted model (see @ref ModelValidityPolicy).
+/// Outcome of the validity check of an adapted model (see `ModelValidityPolicy`).
 enum class ModelCheck {
   Accepted,    ///< the step predicted with this model
   NonFinite,   ///< NaN/Inf in A or B: the step failed with InvalidModel (nothing was rebuilt)
@@ -43,9 +45,10 @@ enum class ModelCheck {
 /// - **Stability**: the spectral radius of A must be below `max_spectral_radius`
 ///   (`spectral_radius_below`: characteristic polynomial and Schur–Cohn test, O(Nx⁴), no
 ///   eigenvalue solver). The bound is raised to the nominal model's own spectral radius times
-///   `max_spectral_radius` when the nominal model is less stable than that, so the nominal model
-///   is never rejected. The default 1 + 1e-4 accepts marginally stable models (an undamped
-///   pendulum's ZOH model has spectral radius 1) and rejects growth faster than 1e-4 per sample.
+///   `max_spectral_radius` (at least ρ(A₀)) when the nominal model is less stable than that, so
+///   the nominal model is never rejected. The default 1 + 1e-4 accepts marginally stable
+///   models (an undamped pendulum's ZOH model has spectral radius 1) and rejects growth faster
+///   than 1e-4 per sample.
 /// - **Box** (optional, infinite by default): \f$|A - A_0| \le\f$ `max_state_deviation` and
 ///   \f$|B - B_0| \le\f$ `max_input_deviation` element by element, with \f$A_0, B_0\f$ the model
 ///   given to `configure`.
@@ -82,10 +85,19 @@ struct ModelValidityPolicy {
   }
 
   /// The stability bound used for the nominal A₀: `max_spectral_radius`, raised to
-  /// ρ(A₀)·`max_spectral_radius` when A₀ itself is not below it.
+  /// ρ(A₀)·`max_spectral_radius` when A₀ itself is not below it (to ρ(A₀) when
+  /// `max_spectral_radius` < 1: the factor never lowers the bound below the nominal model's
+  /// radius), and further until `spectral_radius_below(A₀, bound)` holds.
   [[nodiscard]] Scalar radius_bound_for(const Matrix<Nx, Nx, Scalar>& A0) const noexcept {
     if (spectral_radius_below(A0, max_spectral_radius)) return max_spectral_radius;
-    return spectral_radius(A0) * max_spectral_radius;
+    Scalar bound = spectral_radius(A0) * std::max(max_spectral_radius, Scalar(1));
+    // Near a multiple eigenvalue the test is decided by round-off, not monotonically in the
+    // radius: raise the bound until A₀ itself passes, so that `check(A₀, …)` accepts it.
+    Scalar step = std::sqrt(std::numeric_limits<Scalar>::epsilon());
+    for (int i = 0; i < 40 && !spectral_radius_below(A0, bound); ++i, step *= Scalar(2)) {
+      bound *= Scalar(1) + step;
+    }
+    return bound;
   }
 };
 
