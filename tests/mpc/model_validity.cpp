@@ -363,6 +363,7 @@ TEST_CASE("model validity: NaN and overflowing models give InvalidModel; the fal
   // restored for later rejected models.
   const auto& r1 = f.adaptive->step(f.sys.A, 1e200 * f.sys.B, s.x, s.y_ref, s.u_prev);
   CHECK(r1.status == MpcStatus::InvalidModel);
+  CHECK(r1.model_check == ModelCheck::NonFinite);  // the prediction is not finite
   CHECK(r1.u == safe.safe_input(s.u_prev));
   CHECK(r1.predicted_outputs.allFinite());
   CHECK(f.adaptive->accepted_B() == f.sys.B);

@@ -16,7 +16,8 @@ namespace ampc {
 /// Outcome of the validity check of an adapted model (see `ModelValidityPolicy`).
 enum class ModelCheck {
   Accepted,    ///< the step predicted with this model
-  NonFinite,   ///< NaN/Inf in A or B: the step failed with InvalidModel (nothing was rebuilt)
+  NonFinite,   ///< NaN/Inf in A or B, or a prediction from them that overflows: the step
+               ///< failed with InvalidModel (the last accepted model stays)
   Unstable,    ///< spectral radius of A not below the policy's bound: the last accepted model
                ///< was used
   OutsideBox,  ///< A or B left the box around the nominal model: the last accepted model was

@@ -137,10 +137,11 @@ class CondensedMpc {
       return checked_step(x, d, y_ref, u_prev, /*refactorize=*/false);
     }
     if (rebuild(A, B) != MpcStatus::Success) {
-      // An overflowing prediction: restore the last accepted model so that later rejected
-      // models still have one to fall back on.
+      // An overflowing prediction (finite A, B; possible with the policy disabled): restore the
+      // last accepted model so that later rejected models still have one to fall back on.
       static_cast<void>(rebuild(accepted_A_, accepted_B_));
       static_cast<void>(solver_.set_hessian(problem_.H));
+      result_.model_check = ModelCheck::NonFinite;
       return fail(MpcStatus::InvalidModel, x, d, u_prev);
     }
     accepted_A_ = A;
