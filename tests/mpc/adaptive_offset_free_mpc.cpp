@@ -23,16 +23,7 @@ using Adaptive = ampc::AdaptiveOffsetFreeMpc<4, 2, 2, Nd, P, M>;
 using OffsetFree = ampc::OffsetFreeMpc<4, 2, 2, Nd, P, M>;
 using Model = ampc::DiscreteStateSpace<4, 2, 2>;
 
-ampc::MpcTuning<2, 2> tuning() {
-  ampc::MpcTuning<2, 2> t;
-  t.Q = 10.0 * ampc::Matrix<2, 2>::Identity();
-  t.R = 80.0 * ampc::Matrix<2, 2>::Identity();
-  t.input_limits.u_min = ampc::Vector<2>::Constant(-0.45);
-  t.input_limits.u_max = ampc::Vector<2>::Constant(0.45);
-  t.input_limits.du_min = ampc::Vector<2>::Constant(-0.01);
-  t.input_limits.du_max = ampc::Vector<2>::Constant(0.01);
-  return t;
-}
+ampc::MpcTuning<2, 2> tuning() { return ampc::test::pendulum_like_tuning(); }
 
 ampc::Vector<2 * P> reference(int k) {
   return ampc::constant_reference<P>(ampc::Vector<2>(0.3 * std::cos(0.05 * k), -0.2));

@@ -28,16 +28,7 @@ using Model = ampc::DiscreteStateSpace<4, 2, 2>;
 using ampc::ModelCheck;
 using ampc::MpcStatus;
 
-ampc::MpcTuning<2, 2> tuning() {
-  ampc::MpcTuning<2, 2> t;
-  t.Q = 10.0 * ampc::Matrix<2, 2>::Identity();
-  t.R = 80.0 * ampc::Matrix<2, 2>::Identity();
-  t.input_limits.u_min = ampc::Vector<2>::Constant(-0.45);
-  t.input_limits.u_max = ampc::Vector<2>::Constant(0.45);
-  t.input_limits.du_min = ampc::Vector<2>::Constant(-0.01);
-  t.input_limits.du_max = ampc::Vector<2>::Constant(0.01);
-  return t;
-}
+ampc::MpcTuning<2, 2> tuning() { return ampc::test::pendulum_like_tuning(); }
 
 Model with(const Model& nominal, const ampc::Matrix<4, 4>& A, const ampc::Matrix<4, 2>& B) {
   Model m = nominal;

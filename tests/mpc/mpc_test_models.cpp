@@ -119,6 +119,17 @@ DiscreteStateSpace<4, 2, 2, Scalar> pendulum_model(Scalar dt, bool interleaved) 
   return discretize_zoh(sys, dt).system;
 }
 
+MpcTuning<2, 2> pendulum_like_tuning() {
+  MpcTuning<2, 2> t;
+  t.Q = 10.0 * Matrix<2, 2>::Identity();
+  t.R = 80.0 * Matrix<2, 2>::Identity();
+  t.input_limits.u_min = Vector<2>::Constant(-0.45);
+  t.input_limits.u_max = Vector<2>::Constant(0.45);
+  t.input_limits.du_min = Vector<2>::Constant(-0.01);
+  t.input_limits.du_max = Vector<2>::Constant(0.01);
+  return t;
+}
+
 template DiscreteStateSpace<4, 2, 2, double> pendulum_model(double, bool);
 template DiscreteStateSpace<4, 2, 2, float> pendulum_model(float, bool);
 

@@ -5,6 +5,7 @@
 // generic to_fixed and relative_error are compiled once, in mpc_test_models.cpp.
 
 #include <ampc/core/state_space.hpp>
+#include <ampc/mpc/tuning.hpp>
 
 #include <Eigen/Core>
 
@@ -61,6 +62,10 @@ double relative_error(const A& a, const B& b) {
   const Eigen::MatrixXd db = b.template cast<double>();
   return (da - db).cwiseAbs().maxCoeff() / std::max(1.0, db.cwiseAbs().maxCoeff());
 }
+
+/// The paper's weights Q = 10 I, R = 80 I with |u| ≤ 0.45 and |Δu| ≤ 0.01 (the pendulum-like
+/// model's tuning in the adaptive suites).
+MpcTuning<2, 2> pendulum_like_tuning();
 
 /// The pendulum-like outer-loop model of the paper (eq. 4–5): per axis
 /// G(s) = ((J − L·c) s² + k) / (J s² + k) from cart position to sphere position, realized in
