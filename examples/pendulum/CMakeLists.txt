@@ -34,10 +34,10 @@ add_test(NAME pendulum_demo_arguments
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzzy_study.cmake OPTIONAL)
 
 # The estimator tuning chosen by a program (docs/pendulum.md, "Estimator tuning"): a training
-# set disjoint from the evaluation scenarios, worst-case score against mpc. The ctest fails when
-# EstimatorTuning's defaults are not the program's choice.
+# set disjoint from the evaluation scenarios, worst-case score against mpc. The ctest (in the test
+# preset, ≈ 20 s) fails when EstimatorTuning's defaults are not the program's choice.
 add_executable(pendulum_tuning pendulum_tuning.cpp)
 target_link_libraries(pendulum_tuning PRIVATE pendulum_controllers ampc_warnings Threads::Threads)
 add_dependencies(ampc_demo pendulum_tuning)
 add_test(NAME pendulum_tuning COMMAND pendulum_tuning --check)
-set_tests_properties(pendulum_tuning PROPERTIES LABELS demo TIMEOUT 600)
+set_tests_properties(pendulum_tuning PROPERTIES TIMEOUT 600)

@@ -87,10 +87,10 @@ struct EstimatorTuning {
   double joint_disturbance_variance = 1e-8;
   /// Keep θ̂ in the constraint set (the Jury stability triangle of each axis' 2×2 block with
   /// radius `stability_radius`, and input gains ≥ `min_input_gain` × nominal) by projecting the
-  /// UKF's estimate after each update (EstimateProjection). Off by the choice of
-  /// pendulum_tuning: at the chosen adaptation speed it changes no training score by more than
-  /// 1 %, and the MPC's model check already refuses every unstable A(θ̂).
-  bool constrain_parameters = false;
+  /// UKF's estimate after each update (EstimateProjection). On by the choice of pendulum_tuning
+  /// (at the chosen adaptation speed on and off score within 1 %, and its tie-break prefers θ̂
+  /// kept in the set; the MPC's model check then never has to refuse a model).
+  bool constrain_parameters = true;
   /// Radius of the Jury triangles: every eigenvalue of each axis' block within it.
   double stability_radius = 1.0;
   /// Smallest input gain B(3,1) + θ₅, B(4,2) + θ₆ as a fraction of the nominal one (one-sided:

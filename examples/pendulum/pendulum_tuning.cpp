@@ -167,6 +167,32 @@ void evaluate(std::vector<Candidate>& list, const std::vector<TrainingCase>& cas
   }
 }
 
+// Tie-break preference among candidates of equal worst case: the projection of θ̂ on (θ̂ kept
+// in the physical set), then slower parameter adaptation, then a slower disturbance model.
+bool preferred(const EstimatorTuning& a, const EstimatorTuning& b) {
+  if (a.constrain_parameters != b.constrain_parameters) return a.constrain_parameters;
+  if (a.theta_a_variance != b.theta_a_variance) return a.theta_a_variance < b.theta_a_variance;
+  // Within one kind only one of the two disturbance variances varies.
+  return a.disturbance_variance + a.joint_disturbance_variance <
+         b.disturbance_variance + b.joint_disturbance_variance;
+}
+
+// The candidate of @p kind with the lowest worst case; worst cases within 1 % of the lowest
+// count as equal (compilers' round-off moves the scores by far less, but enough to flip a
+// strict comparison between near-identical candidates) and `preferred` decides among them.
+const Candidate* choose(const std::vector<Candidate>& list, ControllerKind kind) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Candidate& c : list) {
+    if (c.kind == kind) lowest = std::min(lowest, c.worst);
+  }
+  const Candidate* best = nullptr;
+  for (const Candidate& c : list) {
+    if (c.kind != kind || !(c.worst <= 1.01 * lowest)) continue;
+    if (best == nullptr || preferred(c.tuning, best->tuning)) best = &c;
+  }
+  return best;
+}
+
 // The knob values that differ between candidates of @p kind.
 void print_knobs(ControllerKind kind, const EstimatorTuning& t) {
   if (kind == ControllerKind::DisturbanceRejection) {
@@ -231,7 +257,9 @@ int main(int argc, char** argv) {
 
   std::vector<Candidate> list = candidates();
   evaluate(list, cases, reference);
-  std::printf("\nratio to mpc per training case (inf: not bounded); * chosen (lowest worst case)\n");
+  std::printf(
+      "\nratio to mpc per training case (inf: not bounded or not robustly stable); * chosen\n"
+      "(lowest worst case; within 1 %%: projection on, then slower adaptation, then slower q_d)\n");
   std::printf("%-12s %-37s", "controller", "knobs");
   for (const TrainingCase& c : cases) std::printf(" %17s", c.name);
   std::printf(" %8s %8s\n", "mean", "worst");
@@ -239,10 +267,7 @@ int main(int argc, char** argv) {
   const EstimatorTuning defaults;
   for (const ControllerKind kind : pendulum::all_controllers) {
     if (kind == ControllerKind::Mpc) continue;
-    const Candidate* best = nullptr;
-    for (const Candidate& c : list) {
-      if (c.kind == kind && (best == nullptr || c.worst < best->worst)) best = &c;
-    }
+    const Candidate* best = choose(list, kind);
     for (const Candidate& c : list) {
       if (c.kind != kind) continue;
       std::printf("%-12s ", pendulum::to_string(kind));
