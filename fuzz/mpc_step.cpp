@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <utility>
 
 namespace {
@@ -47,8 +48,17 @@ ampc::Matrix<R, C> matrix(FuzzInput& in, double scale) {
 
 /// The contract of one step result for the limits it was configured with.
 template <typename Result>
-void check_step(const Result& r, const Tuning& tuning, const ampc::Vector<Nu>& u_prev,
-                bool configured) {
+void check_step(const char* name, const Result& r, const Tuning& tuning,
+                const ampc::Vector<Nu>& u_prev, bool configured) {
+  if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr) {
+    const auto& l = tuning.input_limits;
+    std::fprintf(stderr,
+                 "%s: %s (QP %s, %d iterations), u_prev %.17g, u %.17g, u in [%.17g, %.17g], "
+                 "du in [%.17g, %.17g], Q %.17g, R %.17g\n",
+                 name, ampc::to_string(r.status), ampc::to_string(r.qp_status), r.iterations,
+                 u_prev(0), r.u(0), l.u_min(0), l.u_max(0), l.du_min(0), l.du_max(0),
+                 tuning.Q(0, 0), tuning.R(0, 0));
+  }
   require(ampc::fuzz::is_named(ampc::to_string(r.status)), "MPC status named");
   require(ampc::fuzz::is_named(ampc::to_string(r.qp_status)), "QP status named");
   require(r.u.allFinite(), "u finite");
@@ -64,10 +74,13 @@ void check_step(const Result& r, const Tuning& tuning, const ampc::Vector<Nu>& u
   require(
       (r.u.array() >= l.u_min.array() - tol).all() && (r.u.array() <= l.u_max.array() + tol).all(),
       "u within [u_min, u_max]");
+  // The move u − u_prev is rounded at u_prev's magnitude: a few ulps of it are representation.
+  const double move_tol =
+      tol + 8 * std::numeric_limits<double>::epsilon() * u_prev.cwiseAbs().maxCoeff();
   const ampc::Vector<Nu> du = r.u - u_prev;
-  require(
-      (du.array() >= l.du_min.array() - tol).all() && (du.array() <= l.du_max.array() + tol).all(),
-      "u within one move of u_prev");
+  require((du.array() >= l.du_min.array() - move_tol).all() &&
+              (du.array() <= l.du_max.array() + move_tol).all(),
+          "u within one move of u_prev");
 }
 
 /// The contract of the model validity guard for one adaptive step, the first since its
@@ -205,18 +218,18 @@ void configure_and_step(FuzzInput& in, Controllers& controllers) {
   ampc::fuzz::AllocationScope allocations;
   const auto& r_linear = linear.step(x, y_ref, u_prev);
   require(allocations.count() == 0, "LinearMpc::step allocates nothing");
-  check_step(r_linear, tuning, u_prev, linear_ok);
+  check_step("linear", r_linear, tuning, u_prev, linear_ok);
 
   allocations = ampc::fuzz::AllocationScope{};
   const auto& r_offset_free = offset_free.step(x, d, y_ref, u_prev);
   require(allocations.count() == 0, "OffsetFreeMpc::step allocates nothing");
-  check_step(r_offset_free, tuning, u_prev, offset_free_ok);
+  check_step("offset-free", r_offset_free, tuning, u_prev, offset_free_ok);
 
   const long rejected_before = adaptive.rejected_models();
   allocations = ampc::fuzz::AllocationScope{};
   const auto& r_adaptive = adaptive.step(A_adapted, B_adapted, x, y_ref, u_prev);
   require(allocations.count() == 0, "AdaptiveMpc::step allocates nothing");
-  check_step(r_adaptive, tuning, u_prev, adaptive_ok);
+  check_step("adaptive", r_adaptive, tuning, u_prev, adaptive_ok);
   check_guard(adaptive, r_adaptive, r_linear, model, A_adapted, B_adapted, adaptive_ok, linear_ok,
               rejected_before);
 }

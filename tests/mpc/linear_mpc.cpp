@@ -212,6 +212,32 @@ TEST_CASE("LinearMpc: failure policy gives the clipped previous input, never NaN
   CHECK(static_cast<bool>(r5));
 }
 
+TEST_CASE(
+    "LinearMpc: a box that one move misses by round-off is infeasible, never a violated move") {
+  // Fuzzing (issue 23): u_{k-1} = 3.5e30 far outside the box, du_min reaching it but for 2.3e15
+  // (a few ulps of u_{k-1}); the QP's relative tolerance accepted it and u landed in the box
+  // beyond one move. The box and the move interval do not meet: the safe input.
+  using Mpc = ampc::LinearMpc<3, 2, 2, 10, 3>;
+  const auto sys =
+      ampc::test::to_fixed<3, 2, 2, double>(ampc::test::random_model(3, 2, 2, 0, 0.9, 9u));
+  const auto mpc = std::make_unique<Mpc>();
+  Mpc::Tuning tuning;
+  tuning.input_limits.u_min << -0.32745098039215692, -1;
+  tuning.input_limits.u_max << 1.1549019607843136, 1;
+  tuning.input_limits.du_min << -3.5295369713083944e30, -0.1;
+  tuning.input_limits.du_max << 0.19882352941176468, 0.1;
+  REQUIRE(mpc->configure(sys, tuning) == MpcStatus::Success);
+  const Mpc::InputVector u_prev(3.5295369713083967e30, 0.0);
+  const auto& r = mpc->step(Mpc::StateVector::Constant(0.1), Mpc::OutputSequence::Ones(), u_prev);
+  CHECK(r.status == MpcStatus::SolverFailed);
+  CHECK(r.qp_status == ampc::QpStatus::Infeasible);
+  CHECK(r.u.allFinite());
+  // One admissible move towards the box: u_{k-1} + du_min, 2.3e15 above u_max.
+  CHECK(r.u(0) == u_prev(0) + tuning.input_limits.du_min(0));
+  CHECK(r.u(0) > tuning.input_limits.u_max(0));
+  CHECK(std::abs(r.u(1)) <= 0.1);
+}
+
 TEST_CASE("LinearMpc: a pinned input (u_min = u_max) and denormal or tiny data are solved") {
   using Mpc = ampc::LinearMpc<3, 2, 2, 10, 3>;
   const auto sys =

@@ -254,11 +254,20 @@ class CondensedMpc {
       solver_.reset();
       return fail(MpcStatus::SolverFailed, x, d, u_prev);
     }
+    // Clip the QP's round-off (primal tolerance) so that u never leaves the box nor one move
+    // from u_{k-1}. The QP's tolerance is relative to the problem's magnitudes: with a huge
+    // u_{k-1} outside the box it accepted a first move that only reaches the box by round-off
+    // (fuzzing: u_{k-1} = 3.5e30, the box 2.3e15 beyond one move). When the box and the move
+    // interval do not meet, the step is infeasible: the safe input.
+    const InputVector lowest = (u_prev + limits.du_min).cwiseMax(limits.u_min);
+    const InputVector highest = (u_prev + limits.du_max).cwiseMin(limits.u_max);
+    if (!(lowest.array() <= highest.array()).all()) {
+      result_.qp_status = QpStatus::Infeasible;
+      solver_.reset();
+      return fail(MpcStatus::SolverFailed, x, d, u_prev);
+    }
     result_.delta_u = qp.x.template head<num_moves>();
-    // Clip the QP's round-off (primal tolerance) so that u never leaves the box.
-    result_.u = (u_prev + result_.delta_u.template head<Nu>())
-                    .cwiseMax(limits.u_min)
-                    .cwiseMin(limits.u_max);
+    result_.u = (u_prev + result_.delta_u.template head<Nu>()).cwiseMax(lowest).cwiseMin(highest);
     result_.delta_u.template head<Nu>() = result_.u - u_prev;
     prediction_.add_forced_response(result_.delta_u, y);
     result_.slack = Pc > 0 ? std::max(Scalar(0), qp.x(num_variables - 1)) : Scalar(0);
