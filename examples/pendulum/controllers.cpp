@@ -49,9 +49,8 @@ template <int Ns, typename Filter>
 /// The UKF step followed by the projection of its estimate onto the parameter constraints; the
 /// decision's estimator flag says whether both succeeded.
 template <typename Filter, typename Projection>
-void estimate_parameters(Filter& filter, Projection& projection, bool constrained,
-                         const Vector2& y, const Vector2& u_prev,
-                         ControlDecision& decision) noexcept {
+void estimate_parameters(Filter& filter, Projection& projection, bool constrained, const Vector2& y,
+                         const Vector2& u_prev, ControlDecision& decision) noexcept {
   decision.estimator_ok = ampc::succeeded(filter.step(y, u_prev));
   if (!constrained) return;
   const ampc::EstimationStatus projected = projection.project(filter.state(), filter.covariance());
@@ -121,8 +120,8 @@ AdaptiveController::AdaptiveController(const ampc::DiscreteStateSpace<4, 2, 2>& 
       constrained_(settings.estimator.constrain_parameters) {
   const EstimatorTuning& t = settings.estimator;
   ok_ = leakage_ok_ && configure_parameter_filter<4>(filter_, state_process_noise(t), t) &&
-        ampc::succeeded(projection_.configure(
-            ampc::on_parameters<4>(parameter_constraints(augmented_, t)))) &&
+        ampc::succeeded(
+            projection_.configure(ampc::on_parameters<4>(parameter_constraints(augmented_, t)))) &&
         mpc_.configure(model, settings.mpc) == ampc::MpcStatus::Success;
 }
 
@@ -195,16 +194,14 @@ AdaptiveDisturbanceRejectionController::AdaptiveDisturbanceRejectionController(
         mpc_.configure(model, model.B, settings.mpc) == ampc::MpcStatus::Success;
 }
 
-void AdaptiveDisturbanceRejectionController::step(const Vector2& y,
-                                                  const ReferencePreview& preview,
+void AdaptiveDisturbanceRejectionController::step(const Vector2& y, const ReferencePreview& preview,
                                                   ControlDecision& decision) noexcept {
   estimate_parameters(filter_, projection_, constrained_, y, u_prev_, decision);
   const ampc::Vector<12>& xe = filter_.state();
   const ampc::Vector<6> theta = Joint::parameters(xe);
   const Vector2 d = xe.segment<2>(4);
-  const auto& answer =
-      mpc_.step(joint_.A(theta).topLeftCorner<4, 4>(), joint_.B(theta).topRows<4>(),
-                xe.head<4>(), d, preview, u_prev_);
+  const auto& answer = mpc_.step(joint_.A(theta).topLeftCorner<4, 4>(),
+                                 joint_.B(theta).topRows<4>(), xe.head<4>(), d, preview, u_prev_);
   report(answer, decision);
   decision.has_parameters = true;
   decision.parameters = theta;
@@ -223,10 +220,10 @@ double linear_loop_radius(ControllerKind kind, const ControllerSettings& setting
   const EstimatorTuning& t = settings.estimator;
   const auto radius = [&](const auto& mpc, auto& kf) {
     if (!ampc::succeeded(kf.use_steady_state_gain(1000))) return failed;
-    const auto loop = ampc::closed_loop_matrix(
-        ampc::closed_loop_plant(truth.system.discrete),
-        ampc::closed_loop_estimator(kf.model(), kf.steady_state_gain()),
-        ampc::unconstrained_gain(mpc));
+    const auto loop =
+        ampc::closed_loop_matrix(ampc::closed_loop_plant(truth.system.discrete),
+                                 ampc::closed_loop_estimator(kf.model(), kf.steady_state_gain()),
+                                 ampc::unconstrained_gain(mpc));
     return loop ? loop.spectral_radius : failed;
   };
   if (kind == ControllerKind::Mpc || kind == ControllerKind::Adaptive) {

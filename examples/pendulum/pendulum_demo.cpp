@@ -205,9 +205,9 @@ int main(int argc, char** argv) {
                 model_length * (1 + options->rod_length_error), options->rod_length_error,
                 model_length);
   }
-  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "scenario",
-              "controller", "rms e_r", "max e_r", "max defl", "max cart", "cyc mean", "cyc p99",
-              "cyc max", "max QP", "unsolved", "rejected");
+  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "scenario", "controller",
+              "rms e_r", "max e_r", "max defl", "max cart", "cyc mean", "cyc p99", "cyc max",
+              "max QP", "unsolved", "rejected");
   std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "", "", "[cm^2]",
               "[cm^2]", "[cm]", "[cm]", "[us]", "[us]", "[us]", "[iter]", "[cycles]", "[models]");
   const auto start = std::chrono::steady_clock::now();

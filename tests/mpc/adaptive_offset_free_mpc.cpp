@@ -23,7 +23,9 @@ using Adaptive = ampc::AdaptiveOffsetFreeMpc<4, 2, 2, Nd, P, M>;
 using OffsetFree = ampc::OffsetFreeMpc<4, 2, 2, Nd, P, M>;
 using Model = ampc::DiscreteStateSpace<4, 2, 2>;
 
-ampc::MpcTuning<2, 2> tuning() { return ampc::test::pendulum_like_tuning(); }
+ampc::MpcTuning<2, 2> tuning() {
+  return ampc::test::pendulum_like_tuning();
+}
 
 ampc::Vector<2 * P> reference(int k) {
   return ampc::constant_reference<P>(ampc::Vector<2>(0.3 * std::cos(0.05 * k), -0.2));

@@ -28,7 +28,9 @@ using Model = ampc::DiscreteStateSpace<4, 2, 2>;
 using ampc::ModelCheck;
 using ampc::MpcStatus;
 
-ampc::MpcTuning<2, 2> tuning() { return ampc::test::pendulum_like_tuning(); }
+ampc::MpcTuning<2, 2> tuning() {
+  return ampc::test::pendulum_like_tuning();
+}
 
 Model with(const Model& nominal, const ampc::Matrix<4, 4>& A, const ampc::Matrix<4, 2>& B) {
   Model m = nominal;

@@ -58,7 +58,8 @@ PerController pulse_deflections(double amplitude, std::uint64_t seed) {
     config.settings.pulse_amplitude = amplitude;
     config.seed = seed;
     config.record = false;
-    d[static_cast<std::size_t>(kind)] = pendulum::run_closed_loop(config, kind).summary.max_deflection;
+    d[static_cast<std::size_t>(kind)] =
+        pendulum::run_closed_loop(config, kind).summary.max_deflection;
   }
   return d;
 }
@@ -95,9 +96,8 @@ TEST_CASE("paper claims: under the 5 and 10 N pulse dr and adaptive-dr deflect l
       const double adaptive = at(d, ControllerKind::Adaptive);
       const double dr = at(d, ControllerKind::DisturbanceRejection);
       const double joint = at(d, ControllerKind::AdaptiveDisturbanceRejection);
-      MESSAGE("max deflection [cm]: mpc " << 100 * mpc << ", adaptive " << 100 * adaptive
-                                          << ", dr " << 100 * dr << ", adaptive-dr "
-                                          << 100 * joint);
+      MESSAGE("max deflection [cm]: mpc " << 100 * mpc << ", adaptive " << 100 * adaptive << ", dr "
+                                          << 100 * dr << ", adaptive-dr " << 100 * joint);
       CHECK(dr < mpc);          // the paper's claim
       CHECK(joint < adaptive);  // the combination rejects the pulse best of all
       CHECK(joint < dr);
@@ -111,8 +111,9 @@ TEST_CASE("paper claims: under the 5 and 10 N pulse dr and adaptive-dr deflect l
   }
 }
 
-TEST_CASE("paper claims: on a plant whose rod is 10 % short, every model-correcting MPC tracks "
-          "the circle better than mpc") {
+TEST_CASE(
+    "paper claims: on a plant whose rod is 10 % short, every model-correcting MPC tracks "
+    "the circle better than mpc") {
   pendulum::RunConfig config;
   config.scenario = Scenario::Circle;
   config.settings.duration = 20;

@@ -18,7 +18,8 @@ namespace ampc {
 /// (N matrix products). Exact in exact arithmetic; its round-off grows with N and with the
 /// spread of the eigenvalues, so it is meant for the small blocks of control models (N ≲ 10).
 template <int N, typename Scalar>
-[[nodiscard]] Vector<N + 1, Scalar> characteristic_polynomial(const Matrix<N, N, Scalar>& A) noexcept {
+[[nodiscard]] Vector<N + 1, Scalar> characteristic_polynomial(
+    const Matrix<N, N, Scalar>& A) noexcept {
   static_assert(N >= 1, "characteristic_polynomial: at least a 1×1 matrix");
   Vector<N + 1, Scalar> c;
   c(0) = Scalar(1);

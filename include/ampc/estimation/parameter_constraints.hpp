@@ -15,9 +15,9 @@ namespace ampc {
 /// \f$h_i = +\infty\f$ is no constraint.
 template <int Nc, int N, typename Scalar = double>
 struct LinearConstraints {
-  static constexpr int num_rows = Nc;  ///< Nc
-  static constexpr int size = N;       ///< N, the length of z
-  Matrix<Nc, N, Scalar> G = Matrix<Nc, N, Scalar>::Zero();                    ///< Nc×N
+  static constexpr int num_rows = Nc;                                     ///< Nc
+  static constexpr int size = N;                                          ///< N, the length of z
+  Matrix<Nc, N, Scalar> G = Matrix<Nc, N, Scalar>::Zero();                ///< Nc×N
   Vector<Nc, Scalar> h = Vector<Nc, Scalar>::Constant(infinity<Scalar>);  ///< Nc
 
   /// Finite G, h without NaN or −∞ (−∞ would make the set empty by construction).
@@ -25,8 +25,8 @@ struct LinearConstraints {
     return G.allFinite() && !h.hasNaN() && (h.array() > -infinity<Scalar>).all();
   }
   /// True when \f$G z \le h + \text{tolerance}\f$ row by row.
-  [[nodiscard]] bool contains(const Vector<N, Scalar>& z, Scalar tolerance = Scalar(0)) const
-      noexcept {
+  [[nodiscard]] bool contains(const Vector<N, Scalar>& z,
+                              Scalar tolerance = Scalar(0)) const noexcept {
     return ((G * z - h).array() <= tolerance).all();
   }
 };
@@ -34,7 +34,8 @@ struct LinearConstraints {
 /// The rows of @p a followed by those of @p b.
 template <int Nc1, int Nc2, int N, typename Scalar>
 [[nodiscard]] LinearConstraints<Nc1 + Nc2, N, Scalar> stack(
-    const LinearConstraints<Nc1, N, Scalar>& a, const LinearConstraints<Nc2, N, Scalar>& b) noexcept {
+    const LinearConstraints<Nc1, N, Scalar>& a,
+    const LinearConstraints<Nc2, N, Scalar>& b) noexcept {
   LinearConstraints<Nc1 + Nc2, N, Scalar> both;
   both.G << a.G, b.G;
   both.h << a.h, b.h;
@@ -126,8 +127,8 @@ template <int Nx, int Nu, int Ny, int Np, typename Scalar>
     }
     trace_gradient(k) = dk.trace();
     // ∂det/∂θ_k at any θ when affine: the cofactor expansion ⟨adj(A₀)ᵀ, D_k⟩.
-    det_gradient(k) = dk(0, 0) * a0(1, 1) + a0(0, 0) * dk(1, 1) - dk(0, 1) * a0(1, 0) -
-                      a0(0, 1) * dk(1, 0);
+    det_gradient(k) =
+        dk(0, 0) * a0(1, 1) + a0(0, 0) * dk(1, 1) - dk(0, 1) * a0(1, 0) - a0(0, 1) * dk(1, 0);
   }
   const bool one_row = !(rows_used[0] && rows_used[1]);
   const bool one_col = !(cols_used[0] && cols_used[1]);

@@ -35,6 +35,12 @@ class AdaptiveMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>
   using Base = detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>;
 
  public:
+  using Base::accepted_A;
+  using Base::accepted_B;
+  using Base::model_radius_bound;
+  using Base::rejected_models;
+  using Base::set_validity_policy;
+  using Base::validity_policy;
   using typename Base::InputMatrix;
   using typename Base::InputVector;
   using typename Base::Model;
@@ -44,12 +50,6 @@ class AdaptiveMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>
   using typename Base::StateVector;
   using typename Base::Tuning;
   using typename Base::ValidityPolicy;
-  using Base::accepted_A;
-  using Base::accepted_B;
-  using Base::model_radius_bound;
-  using Base::rejected_models;
-  using Base::set_validity_policy;
-  using Base::validity_policy;
 
   /// Default QP settings; not configured (step returns the safe input with NotConfigured).
   AdaptiveMpc() noexcept = default;

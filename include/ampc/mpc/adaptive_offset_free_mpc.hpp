@@ -27,6 +27,12 @@ class AdaptiveOffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, 
 
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
+  using Base::accepted_A;
+  using Base::accepted_B;
+  using Base::model_radius_bound;
+  using Base::rejected_models;
+  using Base::set_validity_policy;
+  using Base::validity_policy;
   using typename Base::DisturbanceMatrix;
   using typename Base::DisturbanceVector;
   using typename Base::InputMatrix;
@@ -38,12 +44,6 @@ class AdaptiveOffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, 
   using typename Base::StateVector;
   using typename Base::Tuning;
   using typename Base::ValidityPolicy;
-  using Base::accepted_A;
-  using Base::accepted_B;
-  using Base::model_radius_bound;
-  using Base::rejected_models;
-  using Base::set_validity_policy;
-  using Base::validity_policy;
 
   /// Default QP settings; not configured (step returns the safe input with NotConfigured).
   AdaptiveOffsetFreeMpc() noexcept = default;

@@ -73,8 +73,7 @@ struct ModelValidityPolicy {
   /// Checks (A, B) against the nominal (A₀, B₀) with the stability bound @p radius_bound (the
   /// effective bound computed at setup, see the class comment). Disabled: only finiteness.
   [[nodiscard]] ModelCheck check(const Matrix<Nx, Nx, Scalar>& A, const Matrix<Nx, Nu, Scalar>& B,
-                                 const Matrix<Nx, Nx, Scalar>& A0,
-                                 const Matrix<Nx, Nu, Scalar>& B0,
+                                 const Matrix<Nx, Nx, Scalar>& A0, const Matrix<Nx, Nu, Scalar>& B0,
                                  Scalar radius_bound) const noexcept {
     if (!A.allFinite() || !B.allFinite()) return ModelCheck::NonFinite;
     if (!enabled) return ModelCheck::Accepted;
