@@ -26,7 +26,7 @@ namespace {
       .asDiagonal();
 }
 
-/// Initial covariance of the non-parameter states (x, or [x; d]): ten samples of their random
+/// Initial covariance of the states other than θ (x, or [x; d]): ten samples of their random
 /// walk plus a floor.
 template <int N>
 [[nodiscard]] ampc::Matrix<N, N> initial_state_covariance(const ampc::Matrix<N, N>& q) {
@@ -96,9 +96,8 @@ NominalController::NominalController(const ampc::DiscreteStateSpace<4, 2, 2>& mo
                                      const ControllerSettings& settings) {
   const EstimatorTuning& t = settings.estimator;
   ok_ = ampc::succeeded(filter_.configure(model, state_process_noise(t), measurement_noise(t))) &&
-        ampc::succeeded(
-            filter_.reset(ampc::Vector<4>::Zero(),
-                          10 * state_process_noise(t) + 1e-8 * ampc::Matrix<4, 4>::Identity())) &&
+        ampc::succeeded(filter_.reset(ampc::Vector<4>::Zero(),
+                                      initial_state_covariance<4>(state_process_noise(t)))) &&
         mpc_.configure(model, settings.mpc) == ampc::MpcStatus::Success;
 }
 
@@ -145,7 +144,7 @@ DisturbanceRejectionController::DisturbanceRejectionController(
   const ampc::Matrix<6, 6> q = ampc::augmented_covariance(
       state_process_noise(t),
       ampc::Matrix<2, 2>(t.disturbance_variance * ampc::Matrix<2, 2>::Identity()));
-  const ampc::Matrix<6, 6> p0 = 10 * q + 1e-8 * ampc::Matrix<6, 6>::Identity();
+  const ampc::Matrix<6, 6> p0 = initial_state_covariance<6>(q);
   ok_ = ampc::check_disturbance_observability(model, E).observable() &&
         ampc::succeeded(filter_.configure(augmented, q, measurement_noise(t))) &&
         ampc::succeeded(filter_.reset(ampc::Vector<6>::Zero(), p0)) &&

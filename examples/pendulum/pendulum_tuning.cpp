@@ -178,8 +178,9 @@ bool preferred(const EstimatorTuning& a, const EstimatorTuning& b) {
 }
 
 // The candidate of @p kind with the lowest worst case; worst cases within 1 % of the lowest
-// count as equal (compilers' round-off moves the scores by far less, but enough to flip a
-// strict comparison between near-identical candidates) and `preferred` decides among them.
+// count as equal (round-off differs between compilers and flags, and the projection on and off
+// score within 0.1 % of each other: a strict comparison of such near-twins would be decided by
+// it) and `preferred` decides among them.
 const Candidate* choose(const std::vector<Candidate>& list, ControllerKind kind) {
   double lowest = std::numeric_limits<double>::infinity();
   for (const Candidate& c : list) {
