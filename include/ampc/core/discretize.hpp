@@ -2,10 +2,9 @@
 /// @file
 /// Exact zero-order-hold discretization of a continuous LTI model.
 
+#include <ampc/core/matrix_exponential.hpp>
 #include <ampc/core/model_status.hpp>
 #include <ampc/core/state_space.hpp>
-
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
 #include <type_traits>
@@ -15,9 +14,9 @@ namespace ampc {
 /// Exact zero-order-hold discretization:
 /// \f$\exp\!\left(\begin{bmatrix}A & B\\ 0 & 0\end{bmatrix} dt\right) =
 /// \begin{bmatrix}A_d & B_d\\ 0 & I\end{bmatrix}\f$, \f$C_d = C,\; D_d = D\f$.
-/// The exponential uses Eigen's scaling-and-squaring Padé algorithm (Higham 2005).
-/// On failure the result holds a status and the harmless default model (A = I, rest 0).
-/// Setup-time function (it may allocate inside Eigen's MatrixFunctions).
+/// The exponential is @ref matrix_exponential (scaling and squaring with a Padé approximant,
+/// Higham 2005). On failure the result holds a status and the harmless default model (A = I,
+/// rest 0). Setup-time function; allocation-free.
 /// @param sys continuous model (Nx states, Nu inputs, Ny outputs)
 /// @param dt  sample time, finite and > 0
 template <int Nx, int Nu, int Ny, typename Scalar>
@@ -35,8 +34,8 @@ template <int Nx, int Nu, int Ny, typename Scalar>
   Matrix<Nx + Nu, Nx + Nu, Scalar> augmented = Matrix<Nx + Nu, Nx + Nu, Scalar>::Zero();
   augmented.template topLeftCorner<Nx, Nx>() = sys.A * dt;
   augmented.template topRightCorner<Nx, Nu>() = sys.B * dt;
-  const Matrix<Nx + Nu, Nx + Nu, Scalar> phi = augmented.exp();
-  if (!phi.allFinite()) {
+  Matrix<Nx + Nu, Nx + Nu, Scalar> phi;
+  if (!matrix_exponential(augmented, phi)) {
     result.status = ModelStatus::NonFiniteModel;
     return result;
   }
