@@ -51,7 +51,7 @@ macro(ampc_require_package name)
 endmacro()
 
 ampc_require_package(Eigen3 3.4 NO_MODULE)
-find_package(Threads REQUIRED)  # the fuzzy transformation method evaluates in parallel
+find_package(Threads REQUIRED)  # ampc::fuzzy evaluates the transformation method in parallel
 
 add_library(ampc INTERFACE)
 add_library(ampc::ampc ALIAS ampc)
@@ -59,7 +59,13 @@ target_compile_features(ampc INTERFACE cxx_std_20)
 target_include_directories(ampc INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ampc INTERFACE Eigen3::Eigen Threads::Threads)
+target_link_libraries(ampc INTERFACE Eigen3::Eigen)
+
+# ampc::fuzzy: the offline uncertainty analysis (threads), kept out of the control programs.
+add_library(ampc_fuzzy INTERFACE)
+add_library(ampc::fuzzy ALIAS ampc_fuzzy)
+set_target_properties(ampc_fuzzy PROPERTIES EXPORT_NAME fuzzy)
+target_link_libraries(ampc_fuzzy INTERFACE ampc Threads::Threads)
 
 # ampc::sim: the Boost.Odeint part. Only users who simulate need Boost.
 find_package(Boost 1.74 QUIET)
@@ -74,7 +80,7 @@ endif()
 
 if(AMPC_INSTALL)
   set(AMPC_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/ampc)
-  set(AMPC_TARGETS ampc)
+  set(AMPC_TARGETS ampc ampc_fuzzy)
   if(TARGET ampc_sim)
     list(APPEND AMPC_TARGETS ampc_sim)
   endif()

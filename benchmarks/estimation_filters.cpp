@@ -25,7 +25,7 @@ ampc::DiscreteStateSpace<4, 2, 2> plant_model() {
   sys.B << 0, 0, 0, 0, 4, 0, 0, 9;
   sys.C << 1, 0, 0, 0, 0, 1, 0, 0;
   sys.D << 0.3, 0, 0, -0.2;
-  return ampc::discretize_zoh(sys, 0.05).system;
+  return ampc::discretize_zoh(sys, 0.05).value;
 }
 
 struct Data {

@@ -25,10 +25,10 @@ inline DiscreteStateSpace<4, 2, 2> pendulum_model() {
   TransferFunction<2> g;
   g.numerator << J - L * c, 0, k;
   g.denominator << J, 0, k;
-  const auto axis = controllable_canonical(g).system;
+  const auto axis = controllable_canonical(g).value;
   Eigen::PermutationMatrix<4, 4, int> interleave;
   interleave.indices() << 0, 2, 1, 3;
-  return discretize_zoh(permute_states(block_diagonal(axis, axis), interleave), 0.01).system;
+  return discretize_zoh(permute_states(block_diagonal(axis, axis), interleave), 0.01).value;
 }
 
 /// Q = diag(10, 10), R = diag(80, 80), |u| ≤ 0.45, |Δu| ≤ 0.01.

@@ -70,7 +70,7 @@ void replay(benchmark::State& state, ControllerKind kind) {
   int unsolved = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    const auto controller = std::make_unique<Controller>(model.system.discrete, settings);
+    const auto controller = std::make_unique<Controller>(model.value.discrete, settings);
     if (!controller->ok()) state.SkipWithError("controller setup failed");
     state.ResumeTiming();
     pendulum::ControlDecision decision;
@@ -80,7 +80,7 @@ void replay(benchmark::State& state, ControllerKind kind) {
       const std::chrono::duration<double, std::micro> elapsed =
           std::chrono::steady_clock::now() - start;
       cycle_us.push_back(elapsed.count());
-      if (!decision.solved) ++unsolved;
+      if (!decision.solved()) ++unsolved;
     }
     benchmark::DoNotOptimize(decision.u);
   }
@@ -125,7 +125,7 @@ void BM_FullCycleAdaptiveDr(benchmark::State& state) {
 template <typename Scalar>
 void BM_MpcCycleScalar(benchmark::State& state) {
   const auto model = pendulum::make_prediction_model(pendulum::Parameters{});
-  const auto& sys = model.system.discrete;
+  const auto& sys = model.value.discrete;
   ampc::DiscreteStateSpace<4, 2, 2, Scalar> cast;
   cast.A = sys.A.template cast<Scalar>();
   cast.B = sys.B.template cast<Scalar>();

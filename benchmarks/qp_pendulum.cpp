@@ -65,7 +65,7 @@ void pendulum_sequence(benchmark::State& state, Scenario scenario, Mode mode) {
   for (auto& s : samples) s.reserve(static_cast<std::size_t>(state.max_iterations));
   ampc::bench::PendulumQp problem = seq.base;
   ampc::ActiveSetSolver<ampc::bench::qp_variables, ampc::bench::qp_rows> solver;
-  if (solver.set_hessian(seq.base.H) != ampc::QpStatus::Solved) {
+  if (solver.set_hessian(seq.base.H) != ampc::QpStatus::Success) {
     state.SkipWithError("H rejected");
     return;
   }
@@ -88,7 +88,7 @@ void pendulum_sequence(benchmark::State& state, Scenario scenario, Mode mode) {
         const auto& r = mode == Mode::Refactor ? solver.solve(problem) : solver.resolve(problem);
         benchmark::DoNotOptimize(&r);
         iterations += r.iterations;
-        failures += r.status != ampc::QpStatus::Solved;
+        failures += r.status != ampc::QpStatus::Success;
       }
       const auto t1 = Clock::now();
       benchmark::ClobberMemory();

@@ -39,8 +39,8 @@ inline PendulumModel pendulum_model(double dt = 0.01) {
   TransferFunction<2> axis;
   axis.numerator << inertia - length * mass_lever, 0.0, stiffness;
   axis.denominator << inertia, 0.0, stiffness;
-  const auto siso = controllable_canonical(axis).system;
-  return discretize_zoh(block_diagonal(siso, siso), dt).system;
+  const auto siso = controllable_canonical(axis).value;
+  return discretize_zoh(block_diagonal(siso, siso), dt).value;
 }
 
 /// Condensed prediction \f$Y = \Psi x_k + \Gamma u_{k-1} + \Theta \Delta U\f$ over P samples

@@ -16,7 +16,7 @@ endif()
 
 function(ampc_add_fuzz_executable target source)
   add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE ampc::ampc ampc_warnings)
+  target_link_libraries(${target} PRIVATE ampc::fuzzy ampc_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endfunction()
 

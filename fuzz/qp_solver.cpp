@@ -8,8 +8,8 @@
 // unrelated previous problem: a stale working set), re-solved with a perturbed gradient via
 // resolve(), and compared with a cold solver.
 // Contract: the status is a named enum value; x, multipliers, objective and max_violation are
-// finite for every status; data with NaN gives InvalidInput; InvalidInput/NonConvex/
-// NumericalIssue return x = 0; Solved means bounds and rows hold to the solver's tolerance,
+// finite for every status; data with NaN gives NonFiniteInput; the failures without a point
+// (NotConfigured, NonFiniteInput, InvalidInput, NonConvex, NumericalIssue) return x = 0; Success means bounds and rows hold to the solver's tolerance,
 // small relative KKT residuals when H is reasonably conditioned, the reported objective, and
 // the same x as a cold solve (the optimum of a strictly convex QP is unique); solve() and
 // resolve() allocate nothing.
@@ -117,18 +117,23 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
           "objective and max_violation finite");
   require(r.iterations >= 0 && r.iterations <= settings.max_iterations, "iterations bounded");
   // H is validated first (solve() factorizes it before looking at the rest), so NaN elsewhere
-  // may also be reported as NonConvex.
-  if (p.H.array().isNaN().any()) require(r.status == QpStatus::InvalidInput, "NaN H: invalid");
+  // may also be reported as NonConvex, or as InvalidInput when a bound has the wrong-sign
+  // infinity (bounds are checked before g and A).
+  if (p.H.array().isNaN().any()) {
+    require(r.status == QpStatus::NonFiniteInput, "NaN H: non-finite input");
+  }
   if (has_nan(p)) {
-    require(r.status == QpStatus::InvalidInput || r.status == QpStatus::NonConvex,
+    require(r.status == QpStatus::NonFiniteInput || r.status == QpStatus::InvalidInput ||
+                r.status == QpStatus::NonConvex,
             "NaN data is rejected");
   }
-  if (r.status == QpStatus::InvalidInput || r.status == QpStatus::NonConvex ||
+  if (r.status == QpStatus::NotConfigured || r.status == QpStatus::NonFiniteInput ||
+      r.status == QpStatus::InvalidInput || r.status == QpStatus::NonConvex ||
       r.status == QpStatus::NumericalIssue) {
     require(r.x.isZero(0) && r.objective == 0.0, "failure without a point returns x = 0");
     return;
   }
-  if (r.status != QpStatus::Solved) return;
+  if (r.status != QpStatus::Success) return;
 
   // Primal feasibility: the solver's own test (tolerance·(1 + |b|)) plus the round-off of
   // evaluating a·x in floating point.
@@ -211,7 +216,7 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
   cold.reset();
   const ampc::QpResult<Nv, Nc>& reference = cold.solve(p);
   check_result(p, reference, ampc::QpSettings<double>{}, cond);
-  if (first.status == ampc::QpStatus::Solved && reference.status == ampc::QpStatus::Solved &&
+  if (first.status == ampc::QpStatus::Success && reference.status == ampc::QpStatus::Success &&
       cond <= 1e6) {
     const double scale = 1 + inf_norm(reference.x);
     // Two points meeting the KKT conditions to stationarity residuals r₁, r₂ lie within about
@@ -236,7 +241,7 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
   const ampc::QpResult<Nv, Nc>& second = warm.resolve(p);
   require(allocations.count() == 0, "resolve allocates nothing");
   if (!warm.has_hessian()) {
-    require(second.status == ampc::QpStatus::InvalidInput, "resolve without a Hessian");
+    require(second.status == ampc::QpStatus::NotConfigured, "resolve without a Hessian");
   }
   p.H = hessian;  // the Hessian resolve() used (the first solve accepted it)
   check_result(p, second, settings, cond);

@@ -146,7 +146,7 @@ void check_projection(FuzzInput& in, Filter& filter) {
   State bad = projected;
   bad(in.choice(Nx)) = std::numeric_limits<double>::quiet_NaN();
   require(
-      filter.set_state(bad) == EstimationStatus::NumericalFailure && filter.state() == projected,
+      filter.set_state(bad) == EstimationStatus::NonFiniteInput && filter.state() == projected,
       "set_state refuses a NaN estimate and changes nothing");
 }
 

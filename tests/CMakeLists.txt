@@ -33,6 +33,8 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
                                                ${PROJECT_SOURCE_DIR}/examples)
   if(module STREQUAL "pendulum")
     target_link_libraries(${target} PRIVATE pendulum_controllers)
+  elseif(module STREQUAL "fuzzy")
+    target_link_libraries(${target} PRIVATE ampc::fuzzy)
   endif()
   add_test(NAME ${module} COMMAND ${target})
   set_tests_properties(${module} PROPERTIES TIMEOUT 600)
@@ -53,7 +55,7 @@ foreach(header IN LISTS AMPC_PUBLIC_HEADERS)
   list(APPEND header_sources ${source})
 endforeach()
 add_library(ampc_headers_self_contained OBJECT EXCLUDE_FROM_ALL ${header_sources})
-target_link_libraries(ampc_headers_self_contained PRIVATE ampc::sim ampc_warnings)
+target_link_libraries(ampc_headers_self_contained PRIVATE ampc::sim ampc::fuzzy ampc_warnings)
 # Parsing is the check; code generation would add a third to its time (measured, GCC).
 target_compile_options(ampc_headers_self_contained PRIVATE -fsyntax-only)
 add_test(NAME headers_self_contained
@@ -93,8 +95,10 @@ set_tests_properties(configure_without_compiler PROPERTIES LABELS install
 set_tests_properties(configure_without_eigen PROPERTIES LABELS install
   PASS_REGULAR_EXPRESSION "sudo apt-get install -y libeigen3-dev")
 
-# The real-time headers build without exception support.
-add_library(ampc_no_exceptions OBJECT no_exceptions/runtime_headers.cpp)
+# The real-time headers build without exception support, and the control umbrella header
+# pulls in no threading header (the fuzzy module has its own target).
+add_library(ampc_no_exceptions OBJECT no_exceptions/runtime_headers.cpp
+                                      no_exceptions/control_without_threads.cpp)
 target_link_libraries(ampc_no_exceptions PRIVATE ampc::ampc ampc_warnings)
 target_compile_options(ampc_no_exceptions PRIVATE -fno-exceptions)
 

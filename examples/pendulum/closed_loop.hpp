@@ -5,7 +5,11 @@
 // time series and its summary; it has no global state, so independent runs may execute in
 // parallel threads (the fuzzy study does).
 
+#include <ampc/estimation/estimation_status.hpp>
 #include <ampc/monitor/cycle_monitor.hpp>
+#include <ampc/monitor/running_statistics.hpp>
+#include <ampc/mpc/mpc_result.hpp>
+#include <ampc/qp/qp_status.hpp>
 #include <ampc/sim/sim.hpp>
 
 #include <pendulum/cascade.hpp>
@@ -35,17 +39,30 @@ inline constexpr int inner_ticks = 10;
 using ReferencePreview = ampc::Vector<2 * prediction_horizon>;
 
 /// What an outer controller reports for one sample.
+///
+/// **Estimator failures.** A filter step or projection that does not succeed leaves the
+/// estimate as it was (the prediction, for a rejected measurement update); the MPC then runs
+/// on that finite estimate, never on NaN, and the failure is counted
+/// (RunSummary::estimator_failures).
 struct ControlDecision {
-  Vector2 u = Vector2::Zero();    ///< cart set-points for the coming sample (m)
-  int qp_iterations = 0;          ///< active-set iterations of this sample's QP
-  bool solved = true;             ///< the QP status was `Solved`
-  const char* status = "Solved";  ///< the controller's status name
+  Vector2 u = Vector2::Zero();  ///< cart set-points for the coming sample (m)
+  int qp_iterations = 0;        ///< active-set iterations of this sample's QP
+  /// The MPC step's status (Success: its QP solved; otherwise u is the safe input).
+  ampc::MpcStatus mpc_status = ampc::MpcStatus::Success;
+  /// The QP's status (NotConfigured when the MPC rejected the step before posing it).
+  ampc::QpStatus qp_status = ampc::QpStatus::Success;
+  /// The estimator's: the filter step's status, or the projection's when that failed.
+  ampc::EstimationStatus estimator_status = ampc::EstimationStatus::Success;
   bool has_parameters = false;    ///< θ̂ below is meaningful (adaptive MPC)
   ampc::Vector<6> parameters = ampc::Vector<6>::Zero();  ///< θ̂₁ … θ̂₆ (eq. 10)
   bool has_disturbance = false;  ///< d̂ below is meaningful (MPC with disturbance rejection)
   Vector2 disturbance = Vector2::Zero();  ///< d̂ (eq. 13)
   bool model_rejected = false;  ///< the adaptive MPC's validity policy rejected this sample's model
-  bool estimator_ok = true;     ///< the estimator's step (and projection) succeeded
+
+  /// The MPC step succeeded (its QP solved).
+  [[nodiscard]] bool solved() const noexcept { return ampc::succeeded(mpc_status); }
+  /// The estimator's step (and projection) succeeded.
+  [[nodiscard]] bool estimator_ok() const noexcept { return ampc::succeeded(estimator_status); }
 };
 
 /// An outer-loop controller: one noexcept call per sample with the measured sphere position y
@@ -106,7 +123,7 @@ struct RunSummary {
   double cycle_p99_us = 0;     ///< 99th percentile (µs, 1 µs histogram bins)
   double cycle_max_us = 0;     ///< maximum (µs)
   int max_qp_iterations = 0;   ///< largest QP iteration count
-  int unsolved_cycles = 0;     ///< samples whose QP status was not Solved
+  int unsolved_cycles = 0;     ///< samples whose MPC step did not succeed
   int rejected_models = 0;     ///< samples whose adapted model the MPC rejected (used the last)
   int estimator_failures = 0;  ///< samples whose estimator step or projection failed
   int samples = 0;             ///< outer samples simulated
@@ -122,7 +139,7 @@ struct RunResult {
 /// RMS of the recorded e_r over the samples at t ≥ @p from (m²); 0 when there are none (e.g.
 /// a run without `RunConfig::record`). The summary's `rms_tracking_error` is the whole run's.
 [[nodiscard]] inline double rms_tracking_error_after(const RunResult& run, double from) {
-  ampc::sim::RunningStatistics<> window;
+  ampc::RunningStatistics<> window;
   for (const Sample& s : run.samples) {
     if (s.t >= from) window.add(s.tracking_error);
   }
@@ -164,7 +181,7 @@ template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
   const int steps = static_cast<int>(std::lround(config.settings.duration / outer_sample_time));
   if (config.record) result.samples.reserve(static_cast<std::size_t>(steps));
 
-  ampc::sim::RunningStatistics<> error_stats;
+  ampc::RunningStatistics<> error_stats;
   ampc::CycleMonitor<5000> cycles(std::chrono::duration<double>(outer_sample_time),
                                   std::chrono::duration<double>(5e-3));
   RunSummary& summary = result.summary;
@@ -181,7 +198,7 @@ template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
     const auto start = std::chrono::steady_clock::now();
     controller.step(y, preview, decision);
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-    cycles.record(elapsed, decision.solved);
+    cycles.record(elapsed, decision.solved());
 
     const Vector3 sphere = sphere_position(plant_parameters, q);
     const Vector2 r_d = preview.head<2>();
@@ -190,9 +207,9 @@ template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
     summary.max_deflection = std::max(summary.max_deflection, sphere.head<2>().norm());
     summary.max_cart_travel = std::max(summary.max_cart_travel, q.head<2>().norm());
     summary.max_qp_iterations = std::max(summary.max_qp_iterations, decision.qp_iterations);
-    if (!decision.solved) ++summary.unsolved_cycles;
+    if (!decision.solved()) ++summary.unsolved_cycles;
     if (decision.model_rejected) ++summary.rejected_models;
-    if (!decision.estimator_ok) ++summary.estimator_failures;
+    if (!decision.estimator_ok()) ++summary.estimator_failures;
     if (config.record) {
       result.samples.push_back(
           Sample{t, r_d, y, sphere, q, decision.u, e_r, decision, elapsed.count() * 1e6});

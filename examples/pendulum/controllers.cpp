@@ -47,32 +47,27 @@ template <int Ns, typename Filter>
 }
 
 /// The UKF step followed by the projection of its estimate onto the parameter constraints; the
-/// decision's estimator flag says whether both succeeded.
+/// decision's estimator status is the first failure (a failed call changes nothing).
 template <typename Filter, typename Projection>
 void estimate_parameters(Filter& filter, Projection& projection, bool constrained, const Vector2& y,
                          const Vector2& u_prev, ControlDecision& decision) noexcept {
-  decision.estimator_ok = ampc::succeeded(filter.step(y, u_prev));
-  if (!constrained) return;
+  decision.estimator_status = filter.step(y, u_prev);
+  if (!constrained || !decision.estimator_ok()) return;
   const ampc::EstimationStatus projected = projection.project(filter.state(), filter.covariance());
-  decision.estimator_ok = decision.estimator_ok && projected == ampc::EstimationStatus::Success;
-  if (projected == ampc::EstimationStatus::Success && projection.active_rows() > 0) {
-    decision.estimator_ok =
-        decision.estimator_ok && ampc::succeeded(filter.set_state(projection.projected()));
+  if (projected != ampc::EstimationStatus::Success) {
+    decision.estimator_status = projected;
+  } else if (projection.active_rows() > 0) {
+    decision.estimator_status = filter.set_state(projection.projected());
   }
 }
 
-/// Fills the common part of a decision from an MPC step's result: a cycle counts as solved
-/// when the MPC succeeded (its QP returned Solved); the status names the QP outcome or, when
-/// the MPC rejected the step before the QP, the MPC status.
+/// Fills the common part of a decision from an MPC step's result.
 template <typename Result>
 void report(const Result& result, ControlDecision& decision) noexcept {
   decision.u = result.u;
   decision.qp_iterations = result.iterations;
-  decision.solved = result.status == ampc::MpcStatus::Success;
-  decision.status =
-      result.status == ampc::MpcStatus::SolverFailed || result.status == ampc::MpcStatus::Success
-          ? ampc::to_string(result.qp_status)
-          : ampc::to_string(result.status);
+  decision.mpc_status = result.status;
+  decision.qp_status = result.qp_status;
   decision.model_rejected = result.model_check != ampc::ModelCheck::Accepted;
 }
 
@@ -105,10 +100,9 @@ void NominalController::step(const Vector2& y, const ReferencePreview& preview,
                              ControlDecision& decision) noexcept {
   // y was measured with the carts at the previous set-point, which was applied since the last
   // sample: it is both the filter's input and its feedthrough input.
-  decision.estimator_ok = ampc::succeeded(filter_.step(y, u_prev_));
-  const auto& answer = mpc_.step(filter_.state(), preview, u_prev_);
+  decision.estimator_status = filter_.step(y, mpc_.last_input());
+  const auto& answer = mpc_.step(filter_.state(), preview);
   report(answer, decision);
-  u_prev_ = answer.u;
 }
 
 AdaptiveController::AdaptiveController(const ampc::DiscreteStateSpace<4, 2, 2>& model,
@@ -126,14 +120,13 @@ AdaptiveController::AdaptiveController(const ampc::DiscreteStateSpace<4, 2, 2>& 
 
 void AdaptiveController::step(const Vector2& y, const ReferencePreview& preview,
                               ControlDecision& decision) noexcept {
-  estimate_parameters(filter_, projection_, constrained_, y, u_prev_, decision);
+  estimate_parameters(filter_, projection_, constrained_, y, mpc_.last_input(), decision);
   const ampc::Vector<6> theta = Augmented::parameters(filter_.state());
   const auto& answer = mpc_.step(augmented_.A(theta), augmented_.B(theta),
-                                 Augmented::state(filter_.state()), preview, u_prev_);
+                                 Augmented::state(filter_.state()), preview);
   report(answer, decision);
   decision.has_parameters = true;
   decision.parameters = theta;
-  u_prev_ = answer.u;
 }
 
 DisturbanceRejectionController::DisturbanceRejectionController(
@@ -153,13 +146,12 @@ DisturbanceRejectionController::DisturbanceRejectionController(
 
 void DisturbanceRejectionController::step(const Vector2& y, const ReferencePreview& preview,
                                           ControlDecision& decision) noexcept {
-  decision.estimator_ok = ampc::succeeded(filter_.step(y, u_prev_));
+  decision.estimator_status = filter_.step(y, mpc_.last_input());
   const Vector2 d = filter_.state().tail<2>();
-  const auto& answer = mpc_.step(filter_.state().head<4>(), d, preview, u_prev_);
+  const auto& answer = mpc_.step(filter_.state().head<4>(), d, preview);
   report(answer, decision);
   decision.has_disturbance = true;
   decision.disturbance = d;
-  u_prev_ = answer.u;
 }
 
 namespace {
@@ -195,18 +187,17 @@ AdaptiveDisturbanceRejectionController::AdaptiveDisturbanceRejectionController(
 
 void AdaptiveDisturbanceRejectionController::step(const Vector2& y, const ReferencePreview& preview,
                                                   ControlDecision& decision) noexcept {
-  estimate_parameters(filter_, projection_, constrained_, y, u_prev_, decision);
+  estimate_parameters(filter_, projection_, constrained_, y, mpc_.last_input(), decision);
   const ampc::Vector<12>& xe = filter_.state();
   const ampc::Vector<6> theta = Joint::parameters(xe);
   const Vector2 d = xe.segment<2>(4);
   const auto& answer = mpc_.step(joint_.A(theta).topLeftCorner<4, 4>(),
-                                 joint_.B(theta).topRows<4>(), xe.head<4>(), d, preview, u_prev_);
+                                 joint_.B(theta).topRows<4>(), xe.head<4>(), d, preview);
   report(answer, decision);
   decision.has_parameters = true;
   decision.parameters = theta;
   decision.has_disturbance = true;
   decision.disturbance = d;
-  u_prev_ = answer.u;
 }
 
 double linear_loop_radius(ControllerKind kind, const ControllerSettings& settings,
@@ -215,12 +206,12 @@ double linear_loop_radius(ControllerKind kind, const ControllerSettings& setting
   const auto model = make_prediction_model(settings.model_parameters, outer_sample_time);
   const auto truth = make_prediction_model(plant, outer_sample_time);
   if (!model || !truth) return failed;
-  const auto& nominal = model.system.discrete;
+  const auto& nominal = model.value.discrete;
   const EstimatorTuning& t = settings.estimator;
   const auto radius = [&](const auto& mpc, auto& kf) {
     if (!ampc::succeeded(kf.use_steady_state_gain(1000))) return failed;
     const auto loop =
-        ampc::closed_loop_matrix(ampc::closed_loop_plant(truth.system.discrete),
+        ampc::closed_loop_matrix(ampc::closed_loop_plant(truth.value.discrete),
                                  ampc::closed_loop_estimator(kf.model(), kf.steady_state_gain()),
                                  ampc::unconstrained_gain(mpc));
     return loop ? loop.spectral_radius : failed;

@@ -165,7 +165,6 @@ class NominalController {
  private:
   ampc::KalmanFilter<4, 2, 2> filter_;
   NominalMpc mpc_;
-  Vector2 u_prev_ = Vector2::Zero();
   bool ok_ = false;
 };
 
@@ -196,7 +195,6 @@ class AdaptiveController {
   ampc::UnscentedKalmanFilter<10, 2, 2, Process, Measurement> filter_;
   ampc::EstimateProjection<10, 8> projection_;
   AdaptiveMpc mpc_;
-  Vector2 u_prev_ = Vector2::Zero();
   bool constrained_ = true;
   bool ok_ = false;
 };
@@ -221,7 +219,6 @@ class DisturbanceRejectionController {
  private:
   ampc::KalmanFilter<6, 2, 2> filter_;
   OffsetFreeMpc mpc_;
-  Vector2 u_prev_ = Vector2::Zero();
   bool ok_ = false;
 };
 
@@ -251,7 +248,6 @@ class AdaptiveDisturbanceRejectionController {
   ampc::UnscentedKalmanFilter<12, 2, 2, Process, Measurement> filter_;
   ampc::EstimateProjection<12, 8> projection_;
   AdaptiveOffsetFreeMpc mpc_;
-  Vector2 u_prev_ = Vector2::Zero();
   bool constrained_ = true;
   bool ok_ = false;
 };
@@ -272,7 +268,7 @@ template <typename Use>
   using Result = std::optional<std::invoke_result_t<Use&, NominalController&>>;
   const auto model = make_prediction_model(settings.model_parameters, outer_sample_time);
   if (!model) return std::nullopt;
-  const auto& discrete = model.system.discrete;
+  const auto& discrete = model.value.discrete;
   const auto build_and_use = [&](auto tag) -> Result {
     using Controller = typename decltype(tag)::type;
     const auto c = std::make_unique<Controller>(discrete, settings);

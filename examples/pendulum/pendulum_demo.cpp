@@ -150,7 +150,7 @@ bool write_csv(const std::filesystem::path& path, const pendulum::RunResult& res
   if (file == nullptr) return false;
   std::fputs(
       "t,r_d_x,r_d_y,r_x,r_y,r_z,x_c,y_c,alpha,beta,u_x,u_y,e_r,theta_1,theta_2,theta_3,"
-      "theta_4,theta_5,theta_6,d_hat_x,d_hat_y,cycle_us,qp_iterations,status\n",
+      "theta_4,theta_5,theta_6,d_hat_x,d_hat_y,cycle_us,qp_iterations,mpc_status,qp_status\n",
       file);
   for (const auto& s : result.samples) {
     std::fprintf(file, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", s.t,
@@ -170,7 +170,8 @@ bool write_csv(const std::filesystem::path& path, const pendulum::RunResult& res
         std::fputs(",", file);
       }
     }
-    std::fprintf(file, ",%.2f,%d,%s\n", s.cycle_us, s.decision.qp_iterations, s.decision.status);
+    std::fprintf(file, ",%.2f,%d,%s,%s\n", s.cycle_us, s.decision.qp_iterations,
+                 ampc::to_string(s.decision.mpc_status), ampc::to_string(s.decision.qp_status));
   }
   const bool ok = std::ferror(file) == 0;
   return std::fclose(file) == 0 && ok;

@@ -49,7 +49,7 @@ ampc::TransferFunction<2> axis_transfer_function(const ampc::StateSpace<4, 4, 2>
 
 ampc::ModelResult<PredictionModel> make_prediction_model(const Parameters& p, double dt) {
   ampc::ModelResult<PredictionModel> result;
-  PredictionModel& model = result.system;
+  PredictionModel& model = result.value;
   model.linearization = linearized_reduced_model(p);
   model.axes = {axis_transfer_function(model.linearization, 0),
                 axis_transfer_function(model.linearization, 1)};
@@ -63,10 +63,10 @@ ampc::ModelResult<PredictionModel> make_prediction_model(const Parameters& p, do
   Eigen::PermutationMatrix<4, 4, int> interleave;
   interleave.indices() << 0, 2, 1, 3;
   model.continuous =
-      ampc::permute_states(ampc::block_diagonal(x_axis.system, y_axis.system), interleave);
+      ampc::permute_states(ampc::block_diagonal(x_axis.value, y_axis.value), interleave);
   const auto discrete = ampc::discretize_zoh(model.continuous, dt);
   result.status = discrete.status;
-  model.discrete = discrete.system;
+  model.discrete = discrete.value;
   return result;
 }
 

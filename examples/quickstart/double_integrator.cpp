@@ -17,7 +17,7 @@ int main() {
     std::printf("discretization failed: %s\n", ampc::to_string(discrete.status));
     return 1;
   }
-  const auto& model = discrete.system;
+  const auto& model = discrete.value;
   std::printf("A_d = [%g %g; %g %g], B_d = [%g; %g]\n", model.A(0, 0), model.A(0, 1), model.A(1, 0),
               model.A(1, 1), model.B(0), model.B(1));
 

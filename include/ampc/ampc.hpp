@@ -1,12 +1,13 @@
 #pragma once
 /// @file
-/// Umbrella header: every module of ampc that needs only Eigen.
-/// The Boost.Odeint simulation layer is separate: include <ampc/sim/sim.hpp> (target ampc::sim).
+/// Umbrella header of the control library: every module that a control program needs, with
+/// Eigen only (no threads). Separate: the offline fuzzy analysis, <ampc/fuzzy/fuzzy.hpp>
+/// (target ampc::fuzzy, threads), and the Boost.Odeint simulation layer, <ampc/sim/sim.hpp>
+/// (target ampc::sim).
 
 #include <ampc/control/control.hpp>
 #include <ampc/core/core.hpp>
 #include <ampc/estimation/estimation.hpp>
-#include <ampc/fuzzy/fuzzy.hpp>
 #include <ampc/monitor/monitor.hpp>
 #include <ampc/mpc/mpc.hpp>
 #include <ampc/qp/qp.hpp>

@@ -133,21 +133,21 @@ TEST_CASE("PID: invalid configuration and non-finite inputs keep a finite output
   ampc::PidController<1> pid;
   ampc::Vector<1> u(42.0);
   CHECK(pid.update(ampc::Vector<1>(1.0), ampc::Vector<1>(0.0), u) ==
-        ampc::PidStatus::InvalidConfiguration);
+        ampc::PidStatus::NotConfigured);
   CHECK(u(0) == 0.0);
   ampc::PidGains<1> gains;
   gains.proportional(0) = 2.0;
-  CHECK(pid.configure(gains, 0.0) == ampc::PidStatus::InvalidConfiguration);
+  CHECK(pid.configure(gains, 0.0) == ampc::PidStatus::InvalidInput);
   auto bad = gains;
   bad.derivative(0) = -1.0;
-  CHECK(pid.configure(bad, 0.01) == ampc::PidStatus::InvalidConfiguration);
+  CHECK(pid.configure(bad, 0.01) == ampc::PidStatus::InvalidInput);
   bad = gains;
   bad.output_min(0) = 1.0;
   bad.output_max(0) = -1.0;
-  CHECK(pid.configure(bad, 0.01) == ampc::PidStatus::InvalidConfiguration);
+  CHECK(pid.configure(bad, 0.01) == ampc::PidStatus::InvalidInput);
   bad = gains;
   bad.integral(0) = nan;
-  CHECK(pid.configure(bad, 0.01) == ampc::PidStatus::InvalidConfiguration);
+  CHECK(pid.configure(bad, 0.01) == ampc::PidStatus::InvalidInput);
   REQUIRE(pid.configure(gains, 0.01) == ampc::PidStatus::Success);
   REQUIRE(pid.update(ampc::Vector<1>(1.0), ampc::Vector<1>(0.0), u) == ampc::PidStatus::Success);
   CHECK(u(0) == 2.0);

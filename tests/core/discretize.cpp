@@ -21,11 +21,11 @@ TEST_CASE_TEMPLATE("discretize_zoh: double integrator closed form", Scalar, doub
   a_exact << 1, dt, 0, 1;
   ampc::Vector<2, Scalar> b_exact;
   b_exact << dt * dt / 2, dt;
-  CHECK((result.system.A - a_exact).norm() <= tight_tolerance<Scalar>() * a_exact.norm());
-  CHECK((result.system.B - b_exact).norm() <= tight_tolerance<Scalar>() * b_exact.norm());
-  CHECK(result.system.C == sys.C);
-  CHECK(result.system.D == sys.D);
-  CHECK(result.system.dt == dt);
+  CHECK((result.value.A - a_exact).norm() <= tight_tolerance<Scalar>() * a_exact.norm());
+  CHECK((result.value.B - b_exact).norm() <= tight_tolerance<Scalar>() * b_exact.norm());
+  CHECK(result.value.C == sys.C);
+  CHECK(result.value.D == sys.D);
+  CHECK(result.value.dt == dt);
 }
 
 TEST_CASE("discretize_zoh: harmonic oscillator closed form") {
@@ -41,8 +41,8 @@ TEST_CASE("discretize_zoh: harmonic oscillator closed form") {
   a_exact << std::cos(w * dt), std::sin(w * dt) / w, -w * std::sin(w * dt), std::cos(w * dt);
   ampc::Vector<2> b_exact;
   b_exact << (1 - std::cos(w * dt)) / (w * w), std::sin(w * dt) / w;
-  CHECK((result.system.A - a_exact).norm() <= 1e-12 * a_exact.norm());
-  CHECK((result.system.B - b_exact).norm() <= 1e-12 * b_exact.norm());
+  CHECK((result.value.A - a_exact).norm() <= 1e-12 * a_exact.norm());
+  CHECK((result.value.B - b_exact).norm() <= 1e-12 * b_exact.norm());
 }
 
 TEST_CASE("discretize_zoh: diagonal system closed form") {
@@ -55,10 +55,10 @@ TEST_CASE("discretize_zoh: diagonal system closed form") {
   REQUIRE(result);
   for (int i = 0; i < 3; ++i) {
     const double e = std::exp(poles(i) * dt);
-    CHECK(std::abs(result.system.A(i, i) - e) <= 1e-12 * e);
+    CHECK(std::abs(result.value.A(i, i) - e) <= 1e-12 * e);
     for (int j = 0; j < 2; ++j) {
       const double b = sys.B(i, j) * (e - 1) / poles(i);
-      CHECK(std::abs(result.system.B(i, j) - b) <= 1e-12 * std::max(1.0, std::abs(b)));
+      CHECK(std::abs(result.value.B(i, j) - b) <= 1e-12 * std::max(1.0, std::abs(b)));
     }
   }
 }
@@ -86,9 +86,9 @@ TEST_CASE("discretize_zoh: agrees with a tight RK4 integration of the ODE") {
   };
   for (int i = 0; i < 3; ++i) {
     const ampc::Vector<3> column = integrate(ampc::Vector<3>::Unit(i), 0.0);
-    CHECK((column - result.system.A.col(i)).norm() <= 1e-12);
+    CHECK((column - result.value.A.col(i)).norm() <= 1e-12);
   }
-  CHECK((integrate(ampc::Vector<3>::Zero(), 1.0) - result.system.B).norm() <= 1e-12);
+  CHECK((integrate(ampc::Vector<3>::Zero(), 1.0) - result.value.B).norm() <= 1e-12);
 }
 
 TEST_CASE("discretize_zoh: bad input gets a status, never NaN") {
@@ -104,11 +104,11 @@ TEST_CASE("discretize_zoh: bad input gets a status, never NaN") {
   auto bad = sys;
   bad.A(0, 0) = std::numeric_limits<double>::quiet_NaN();
   const auto result = ampc::discretize_zoh(bad, 0.1);
-  CHECK(result.status == ampc::ModelStatus::NonFiniteModel);
+  CHECK(result.status == ampc::ModelStatus::NonFiniteInput);
   CHECK_FALSE(static_cast<bool>(result));
-  CHECK(result.system.is_finite());
+  CHECK(result.value.is_finite());
   bad = sys;
   bad.A(1, 1) = 1e6;  // exp(1e5) overflows
-  CHECK(ampc::discretize_zoh(bad, 0.1).status == ampc::ModelStatus::NonFiniteModel);
+  CHECK(ampc::discretize_zoh(bad, 0.1).status == ampc::ModelStatus::NumericalIssue);
   CHECK(std::string(ampc::to_string(ampc::ModelStatus::InvalidTimeStep)) == "InvalidTimeStep");
 }

@@ -18,9 +18,9 @@ TEST_CASE("controllable_canonical: realization reproduces G(s) with non-zero D")
   tf.denominator << 4, 2, 3, 1;
   const auto result = ampc::controllable_canonical(tf);
   REQUIRE(result);
-  CHECK(result.system.D(0, 0) == doctest::Approx(0.5));
+  CHECK(result.value.D(0, 0) == doctest::Approx(0.5));
   for (const auto s : test_points) {
-    const auto g = ampc::frequency_response(result.system, s)(0, 0);
+    const auto g = ampc::frequency_response(result.value, s)(0, 0);
     CHECK(std::abs(g - tf(s)) <= 1e-12 * std::max(1.0, std::abs(tf(s))));
   }
 }
@@ -35,9 +35,9 @@ TEST_CASE("block_diagonal: MIMO composition equals the diagonal transfer matrix"
   ampc::TransferFunction<2> gz;
   gz.numerator << 0, 0, 1;
   gz.denominator << 1, 1, 1;
-  const auto sys = ampc::block_diagonal(ampc::controllable_canonical(gx).system,
-                                        ampc::controllable_canonical(gy).system,
-                                        ampc::controllable_canonical(gz).system);
+  const auto sys = ampc::block_diagonal(ampc::controllable_canonical(gx).value,
+                                        ampc::controllable_canonical(gy).value,
+                                        ampc::controllable_canonical(gz).value);
   static_assert(decltype(sys)::num_states == 5 && decltype(sys)::num_inputs == 3);
   for (const auto s : test_points) {
     const auto g = ampc::frequency_response(sys, s);
@@ -64,12 +64,12 @@ TEST_CASE("controllable_canonical: float and bad input") {
   const auto result = ampc::controllable_canonical(tf);
   REQUIRE(result);
   const std::complex<float> s(0.5f, 1.0f);
-  CHECK(std::abs(ampc::frequency_response(result.system, s)(0, 0) - tf(s)) <= 1e-5f);
+  CHECK(std::abs(ampc::frequency_response(result.value, s)(0, 0) - tf(s)) <= 1e-5f);
 
   tf.denominator(0) = 0;
   CHECK(ampc::controllable_canonical(tf).status == ampc::ModelStatus::ImproperDenominator);
   tf.denominator(0) = std::numeric_limits<float>::quiet_NaN();
   const auto bad = ampc::controllable_canonical(tf);
-  CHECK(bad.status == ampc::ModelStatus::NonFiniteModel);
-  CHECK(bad.system.is_finite());
+  CHECK(bad.status == ampc::ModelStatus::NonFiniteInput);
+  CHECK(bad.value.is_finite());
 }

@@ -15,21 +15,20 @@ double run_readme_example() {
   const auto model = ampc::discretize_zoh(plant, 0.1);  // exact ZOH, status-checked
   if (!model) return NAN;
 
-  ampc::LinearMpc<2, 1, 1, /*P=*/30, /*M=*/5> mpc;
-  ampc::MpcTuning<1, 1> tuning;
+  using Mpc = ampc::LinearMpc<2, 1, 1, /*P=*/30, /*M=*/5>;
+  Mpc mpc;
+  Mpc::Tuning tuning;
   tuning.Q << 10.0;
   tuning.R << 1.0;
   tuning.input_limits.u_min << -0.5;
   tuning.input_limits.u_max << 0.5;
-  if (mpc.configure(model.system, tuning) != ampc::MpcStatus::Success) return NAN;
+  if (mpc.configure(model.value, tuning) != ampc::MpcStatus::Success) return NAN;
 
   ampc::Vector<2> x = ampc::Vector<2>::Zero();
-  ampc::Vector<1> u = ampc::Vector<1>::Zero();
-  const auto reference = ampc::constant_reference<30>(ampc::Vector<1>(1.0));
+  const auto reference = Mpc::constant_reference(ampc::Vector<1>(1.0));
   for (int k = 0; k < 100; ++k) {
-    const auto& result = mpc.step(x, reference, u);  // noexcept, allocation-free
-    u = result.u;                                    // safe input even if the QP fails
-    x = model.system.next_state(x, u);
+    const auto& result = mpc.step(x, reference);  // noexcept, allocation-free
+    x = model.value.next_state(x, result.u);      // u is the safe input if the QP fails
   }
   return x(0);
 }

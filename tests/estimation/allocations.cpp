@@ -50,7 +50,7 @@ TEST_CASE_TEMPLATE("estimation hot paths allocate nothing", Scalar, double, floa
     const ampc::Vector<2, Scalar> bad(std::numeric_limits<Scalar>::quiet_NaN(), Scalar(0));
     EstimationStatus rejected = EstimationStatus::Success;
     CHECK(allocations_in([&] { rejected = kf.update(bad, u); }) == 0);
-    CHECK(rejected == EstimationStatus::NonFiniteMeasurement);
+    CHECK(rejected == EstimationStatus::NonFiniteInput);
   }
   SUBCASE("disturbance-augmented KalmanFilter, Nx + Nd = 7") {
     ampc::Matrix<4, 3, Scalar> e = ampc::Matrix<4, 3, Scalar>::Zero();
@@ -103,7 +103,7 @@ TEST_CASE_TEMPLATE("estimation hot paths allocate nothing", Scalar, double, floa
             bad = projection.project(nan_estimate, P);
           }) == 0);
     CHECK(active >= 10);  // every projection of the outside estimate moved it
-    CHECK(bad == EstimationStatus::NumericalFailure);
+    CHECK(bad == EstimationStatus::NonFiniteInput);
     // The empty set and a non-positive-definite P: statuses, no allocation either.
     ampc::LinearConstraints<3, 10, Scalar> empty;
     empty.G(0, 4) = Scalar(1);

@@ -227,19 +227,19 @@ TEST_CASE("EstimateProjection: empty sets, bad numbers and bad covariances get a
     CHECK(projection.project(z, P) == EstimationStatus::ConstraintsInfeasible);
     CHECK(projection.projected() == z);
   }
-  SUBCASE("NaN or Inf ẑ or P: NumericalFailure, finite output") {
+  SUBCASE("NaN or Inf ẑ or P: NonFiniteInput, finite output") {
     Constraints c;
     c.G.row(0) << 1.0, 0.0, 0.0;
     c.h << 0.0, k_inf, k_inf;
     REQUIRE(projection.configure(c) == EstimationStatus::Success);
     const Vec z_nan(k_nan, 0.0, 0.0);
-    CHECK(projection.project(z_nan, P) == EstimationStatus::NumericalFailure);
+    CHECK(projection.project(z_nan, P) == EstimationStatus::NonFiniteInput);
     CHECK(projection.projected().allFinite());
-    CHECK(projection.project(Vec(k_inf, 0.0, 0.0), P) == EstimationStatus::NumericalFailure);
+    CHECK(projection.project(Vec(k_inf, 0.0, 0.0), P) == EstimationStatus::NonFiniteInput);
     CHECK(projection.projected().allFinite());
     Cov P_nan = P;
     P_nan(1, 2) = P_nan(2, 1) = k_nan;
-    CHECK(projection.project(z, P_nan) == EstimationStatus::NumericalFailure);
+    CHECK(projection.project(z, P_nan) == EstimationStatus::NonFiniteInput);
     CHECK(projection.projected() == z);
     // Still usable afterwards.
     CHECK(projection.project(z, P) == EstimationStatus::Success);
@@ -284,7 +284,7 @@ TEST_CASE("EstimateProjection: empty sets, bad numbers and bad covariances get a
   }
   SUBCASE("a row whose norm overflows does not hide a violated row (found by fuzzing)") {
     // Row 1 is 0ᵀz ≤ −1.06, an empty set. The QP solver's scaled violation test did not see it
-    // beside row 0, whose norm overflows, and reported Solved at ẑ; the projection re-checks.
+    // beside row 0, whose norm overflows, and reported Success at ẑ; the projection re-checks.
     const double big = std::numeric_limits<double>::max();
     Constraints c;
     c.G << 1e300, big, big,  //
@@ -330,9 +330,9 @@ TEST_CASE("UnscentedKalmanFilter::set_state replaces the estimate and keeps the 
   CHECK(ukf.covariance() == covariance);
 
   const Vec bad(0.0, k_nan, 0.0);
-  CHECK(ukf.set_state(bad) == EstimationStatus::NumericalFailure);
+  CHECK(ukf.set_state(bad) == EstimationStatus::NonFiniteInput);
   CHECK(ukf.state() == projection.projected());
-  CHECK(ukf.set_state(Vec(k_inf, 0.0, 0.0)) == EstimationStatus::NumericalFailure);
+  CHECK(ukf.set_state(Vec(k_inf, 0.0, 0.0)) == EstimationStatus::NonFiniteInput);
   CHECK(ukf.state() == projection.projected());
   // The filter goes on from the written estimate: its prediction is f of it.
   const Vec written = ukf.state();

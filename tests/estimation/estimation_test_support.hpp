@@ -34,10 +34,10 @@ DiscreteStateSpace<4, 2, 2, Scalar> oscillator_pair() {
   const auto discrete = discretize_zoh(sys, 0.05);
   REQUIRE(discrete);
   DiscreteStateSpace<4, 2, 2, Scalar> result;
-  result.A = discrete.system.A.cast<Scalar>();
-  result.B = discrete.system.B.cast<Scalar>();
-  result.C = discrete.system.C.cast<Scalar>();
-  result.D = discrete.system.D.cast<Scalar>();
+  result.A = discrete.value.A.cast<Scalar>();
+  result.B = discrete.value.B.cast<Scalar>();
+  result.C = discrete.value.C.cast<Scalar>();
+  result.D = discrete.value.D.cast<Scalar>();
   result.dt = Scalar(0.05);
   return result;
 }

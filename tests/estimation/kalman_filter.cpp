@@ -196,7 +196,7 @@ TEST_CASE("KalmanFilter: bad input gets a status and leaves the estimate unchang
   CHECK(kf.reset(ampc::Vector<4>::Zero(), ampc::Matrix<4, 4>::Zero()) ==
         EstimationStatus::CovarianceNotPositiveDefinite);
   CHECK(kf.reset(ampc::Vector<4>::Constant(nan), ampc::Matrix<4, 4>::Identity()) ==
-        EstimationStatus::NumericalFailure);
+        EstimationStatus::NonFiniteInput);
   REQUIRE(kf.reset(ampc::Vector<4>(1, 2, 3, 4), 0.5 * ampc::Matrix<4, 4>::Identity()) ==
           EstimationStatus::Success);
   REQUIRE(kf.update(y, u) == EstimationStatus::Success);
@@ -206,9 +206,9 @@ TEST_CASE("KalmanFilter: bad input gets a status and leaves the estimate unchang
     return kf.state() == before.state() && kf.covariance() == before.covariance() &&
            kf.innovation() == before.innovation() && kf.nis() == before.nis();
   };
-  CHECK(kf.update(ampc::Vector<2>(nan, 0.0), u) == EstimationStatus::NonFiniteMeasurement);
+  CHECK(kf.update(ampc::Vector<2>(nan, 0.0), u) == EstimationStatus::NonFiniteInput);
   CHECK(unchanged());
-  CHECK(kf.update(ampc::Vector<2>(0.0, inf), u) == EstimationStatus::NonFiniteMeasurement);
+  CHECK(kf.update(ampc::Vector<2>(0.0, inf), u) == EstimationStatus::NonFiniteInput);
   CHECK(unchanged());
   CHECK(kf.update(y, ampc::Vector<2>(inf, 0.0)) == EstimationStatus::NonFiniteInput);
   CHECK(unchanged());
@@ -220,7 +220,7 @@ TEST_CASE("KalmanFilter: bad input gets a status and leaves the estimate unchang
   // A lost measurement inside step keeps the prediction.
   Kf predicted_only = kf;
   REQUIRE(predicted_only.predict(u) == EstimationStatus::Success);
-  CHECK(kf.step(ampc::Vector<2>(nan, nan), u) == EstimationStatus::NonFiniteMeasurement);
+  CHECK(kf.step(ampc::Vector<2>(nan, nan), u) == EstimationStatus::NonFiniteInput);
   CHECK(kf.state() == predicted_only.state());
   CHECK(kf.covariance() == predicted_only.covariance());
 
@@ -230,11 +230,11 @@ TEST_CASE("KalmanFilter: bad input gets a status and leaves the estimate unchang
   REQUIRE(kf.configure(fast, process_noise(), measurement_noise()) == EstimationStatus::Success);
   REQUIRE(kf.reset(ampc::Vector<4>::Zero(), 1e300 * ampc::Matrix<4, 4>::Identity()) ==
           EstimationStatus::Success);
-  CHECK(kf.predict(u) == EstimationStatus::NumericalFailure);
+  CHECK(kf.predict(u) == EstimationStatus::NumericalIssue);
   CHECK(kf.covariance().allFinite());
   CHECK(kf.state().allFinite());
-  CHECK(std::string(ampc::to_string(EstimationStatus::NonFiniteMeasurement)) ==
-        "NonFiniteMeasurement");
+  CHECK(std::string(ampc::to_string(EstimationStatus::NonFiniteInput)) ==
+        "NonFiniteInput");
   CHECK(std::string(ampc::to_string(ampc::KalmanGainMode::SteadyState)) == "SteadyState");
   CHECK(ampc::succeeded(EstimationStatus::Regularized));
   CHECK_FALSE(ampc::succeeded(EstimationStatus::NonFiniteInput));

@@ -5,6 +5,38 @@
 
 using ampc::EstimationStatus;
 
+TEST_CASE("make_entrywise_parameter_model: any sizes, each θ on its entry; bad entries refused") {
+  // Nx = 3, Nu = 1: θ₀ on A(2,0), θ₁ on A(1,2), θ₂ on B(2,0).
+  ampc::DiscreteStateSpace<3, 1, 1> nominal;
+  nominal.A << 1, 0.1, 0, 0, 1, 0.1, -0.2, -0.3, 0.9;
+  nominal.B << 0, 0, 0.1;
+  nominal.C << 1, 0, 0;
+  using Target = ampc::ParameterEntry::Target;
+  const std::array<ampc::ParameterEntry, 3> entries{
+      {{Target::A, 2, 0}, {Target::A, 1, 2}, {Target::B, 2, 0}}};
+  const auto built = ampc::make_entrywise_parameter_model(nominal, entries);
+  REQUIRE(built.status == ampc::ModelStatus::Success);
+  const ampc::Vector<3> theta(0.5, -0.25, 2.0);
+  ampc::Matrix<3, 3> expected_a = nominal.A;
+  expected_a(2, 0) += 0.5;
+  expected_a(1, 2) += -0.25;
+  ampc::Matrix<3, 1> expected_b = nominal.B;
+  expected_b(2, 0) += 2.0;
+  CHECK(built.value.A(theta) == expected_a);
+  CHECK(built.value.B(theta) == expected_b);
+
+  for (const ampc::ParameterEntry bad :
+       {ampc::ParameterEntry{Target::A, 3, 0}, ampc::ParameterEntry{Target::A, 0, -1},
+        ampc::ParameterEntry{Target::B, 0, 1}}) {
+    auto wrong = entries;
+    wrong[1] = bad;
+    const auto refused = ampc::make_entrywise_parameter_model(nominal, wrong);
+    CHECK(refused.status == ampc::ModelStatus::InvalidInput);
+    CHECK_FALSE(static_cast<bool>(refused));
+    CHECK(refused.value.A(theta) == nominal.A);  // no structure at all
+  }
+}
+
 TEST_CASE_TEMPLATE("make_acceleration_parameter_model: the structure of eq. 10", Scalar, double,
                    float) {
   const auto nominal = ampc::test::oscillator_pair<Scalar>();

@@ -165,7 +165,7 @@ TEST_CASE("UnscentedKalmanFilter: bad input gets a status and leaves the estimat
   CHECK(ukf.reset(ampc::Vector<4>::Zero(), p_not_spd) ==
         EstimationStatus::CovarianceNotPositiveDefinite);
   CHECK(ukf.reset(ampc::Vector<4>::Constant(inf), ampc::Matrix<4, 4>::Identity()) ==
-        EstimationStatus::NumericalFailure);
+        EstimationStatus::NonFiniteInput);
   REQUIRE(ukf.reset(ampc::Vector<4>(1, 2, 3, 4), 0.5 * ampc::Matrix<4, 4>::Identity()) ==
           EstimationStatus::Success);
   REQUIRE(ukf.step(y, u) == EstimationStatus::Success);
@@ -176,15 +176,15 @@ TEST_CASE("UnscentedKalmanFilter: bad input gets a status and leaves the estimat
   auto unchanged = [&] {
     return ukf.state() == state && ukf.covariance() == covariance && ukf.nis() == nis;
   };
-  CHECK(ukf.update(ampc::Vector<2>(nan, 0.0), u) == EstimationStatus::NonFiniteMeasurement);
+  CHECK(ukf.update(ampc::Vector<2>(nan, 0.0), u) == EstimationStatus::NonFiniteInput);
   CHECK(unchanged());
   CHECK(ukf.update(y, ampc::Vector<2>(0.0, inf)) == EstimationStatus::NonFiniteInput);
   CHECK(unchanged());
   CHECK(ukf.predict(ampc::Vector<2>(-inf, 0.0)) == EstimationStatus::NonFiniteInput);
   CHECK(unchanged());
-  CHECK(ukf.predict(ampc::Vector<2>(11.0, 0.0)) == EstimationStatus::NumericalFailure);
+  CHECK(ukf.predict(ampc::Vector<2>(11.0, 0.0)) == EstimationStatus::NumericalIssue);
   CHECK(unchanged());
-  CHECK(ukf.step(y, ampc::Vector<2>(11.0, 0.0)) == EstimationStatus::NumericalFailure);
+  CHECK(ukf.step(y, ampc::Vector<2>(11.0, 0.0)) == EstimationStatus::NumericalIssue);
   CHECK(unchanged());
 }
 

@@ -132,7 +132,7 @@ TEST_CASE("unscented_transform: failures are reported and the result stays finit
   auto bad = [](const ampc::Vector<2>& x) { return ampc::Vector<1>(std::log(x(0))); };  // log(<0)
   const auto failed =
       ampc::unscented_transform(bad, ampc::Vector<2>(0.1, 0.0), ampc::Matrix<2, 2>::Identity());
-  CHECK(failed.status == EstimationStatus::NumericalFailure);
+  CHECK(failed.status == EstimationStatus::NumericalIssue);
   CHECK(failed.mean.allFinite());
   CHECK(failed.covariance.allFinite());
   const auto invalid =

@@ -159,7 +159,7 @@ TEST_CASE("AdaptiveOffsetFreeMpc: rejected and non-finite models, bad d̂") {
 
   const ampc::Vector<Nd> d_nan(std::numeric_limits<double>::quiet_NaN(), 0.0);
   const auto& r3 = adaptive->step(sys.A, sys.B, x, d_nan, y_ref, u);
-  CHECK(r3.status == ampc::MpcStatus::InvalidInput);
+  CHECK(r3.status == ampc::MpcStatus::NonFiniteInput);
   CHECK(r3.u.allFinite());
   CHECK(r3.predicted_outputs.allFinite());
 }

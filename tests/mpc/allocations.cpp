@@ -53,7 +53,7 @@ long count_allocations(const ampc::DiscreteStateSpace<4, 2, 2, Scalar>& sys, Ste
     u = r.u;
   }
   const auto& failed = step(bad_x, y_ref, u);
-  all_ok = all_ok && failed.status == ampc::MpcStatus::InvalidInput;
+  all_ok = all_ok && failed.status == ampc::MpcStatus::NonFiniteInput;
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(all_ok);
   return scope.count();
@@ -135,7 +135,8 @@ TEST_CASE_TEMPLATE("LinearMpc, OffsetFreeMpc, AdaptiveMpc: step is allocation-fr
   CHECK(statuses[2] == ampc::MpcStatus::Success);
 
   // Soft output limits (constraint horizon 10): the larger QP is allocation-free too.
-  auto soft_tuning = tuning;
+  ampc::SoftLimitedMpcTuning<2, 2, Scalar> soft_tuning;
+  static_cast<ampc::MpcTuning<2, 2, Scalar>&>(soft_tuning) = tuning;
   soft_tuning.output_limits.y_max = ampc::Vector<2, Scalar>::Constant(Scalar(0.25));
   const auto soft = std::make_unique<ampc::LinearMpc<4, 2, 2, P, M, Scalar, 10>>();
   REQUIRE(soft->configure(sys, soft_tuning) == ampc::MpcStatus::Success);

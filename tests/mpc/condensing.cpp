@@ -201,8 +201,8 @@ TEST_CASE("Prediction: build, responses and Hessian are allocation-free and reje
   Pred::StateMatrix bad = A;
   bad(1, 2) = std::numeric_limits<double>::quiet_NaN();
   CHECK(pred->build(bad, B, C, D, E, OutputWindow::CurrentStep) ==
-        ampc::ModelStatus::NonFiniteModel);
+        ampc::ModelStatus::NonFiniteInput);
   // An overflowing prediction (spectral radius 1e30 over 12 steps) is reported too.
   CHECK(pred->build(A * 1e30, B, C, D, E, OutputWindow::CurrentStep) ==
-        ampc::ModelStatus::NonFiniteModel);
+        ampc::ModelStatus::NumericalIssue);
 }

@@ -45,7 +45,7 @@ void check_unconstrained(const DenseModel& model, OutputWindow window, unsigned 
     const Eigen::VectorXd y_ref = ampc::test::random_vector(Ny * P, 1.0, seed + 10 * trial + 2);
     const auto& r = mpc->step(x.cast<Scalar>(), y_ref.cast<Scalar>(), u.cast<Scalar>());
     REQUIRE(r.status == MpcStatus::Success);
-    CHECK(r.qp_status == ampc::QpStatus::Solved);
+    CHECK(r.qp_status == ampc::QpStatus::Success);
     CHECK(r.iterations == 0);
     const Eigen::VectorXd du_ls = ampc::test::batch_least_squares(
         model, Q, R, x, u, Eigen::VectorXd::Zero(0), y_ref, P, M, s);
@@ -175,8 +175,8 @@ TEST_CASE("LinearMpc: failure policy gives the clipped previous input, never NaN
   Mpc::StateVector bad_x = x;
   bad_x(1) = nan;
   const auto& r1 = mpc->step(bad_x, y_ref, Mpc::InputVector(0.5, 0.2));
-  CHECK(r1.status == MpcStatus::InvalidInput);
-  CHECK(r1.qp_status == ampc::QpStatus::InvalidInput);
+  CHECK(r1.status == MpcStatus::NonFiniteInput);
+  CHECK(r1.qp_status == ampc::QpStatus::NotConfigured);
   CHECK(r1.u == Mpc::InputVector(0.5, 0.2));
   CHECK(r1.delta_u.isZero());
   CHECK(r1.predicted_outputs.isZero());
@@ -185,14 +185,14 @@ TEST_CASE("LinearMpc: failure policy gives the clipped previous input, never NaN
   Mpc::OutputSequence bad_ref = y_ref;
   bad_ref(7) = nan;
   const auto& r2 = mpc->step(x, bad_ref, Mpc::InputVector(0.5, 0.2));
-  CHECK(r2.status == MpcStatus::InvalidInput);
+  CHECK(r2.status == MpcStatus::NonFiniteInput);
   Mpc::OutputSequence hold;
   mpc->prediction().free_response(x, Mpc::InputVector(0.5, 0.2), ampc::Vector<0>(), hold);
   CHECK((r2.predicted_outputs - hold).norm() <= 1e-12);
 
   // NaN in u_prev: that component is replaced by the last output (0.5, 0.2 above).
   const auto& r3 = mpc->step(x, y_ref, Mpc::InputVector(nan, -0.4));
-  CHECK(r3.status == MpcStatus::InvalidInput);
+  CHECK(r3.status == MpcStatus::NonFiniteInput);
   CHECK(r3.u == Mpc::InputVector(0.5, -0.4));
 
   // Previous input far outside the box: the QP is infeasible (the box is out of reach within
@@ -330,12 +330,15 @@ TEST_CASE("LinearMpc: configure rejects bad weights, limits and models") {
   t = good;
   t.input_limits.u_max(1) = std::numeric_limits<double>::quiet_NaN();
   CHECK(mpc->configure(sys, t) == MpcStatus::InvalidLimits);
-  t = good;
-  t.output_limits.y_max(0) = 1;  // output limits need Pc > 0
-  CHECK(mpc->configure(sys, t) == MpcStatus::InvalidLimits);
-  CHECK(soft->configure(sys, t) == MpcStatus::Success);
-  t.output_limits.quadratic_penalty = 0;
-  CHECK(soft->configure(sys, t) == MpcStatus::InvalidLimits);
+  // Output limits exist only in the tuning of a controller with Pc > 0 (SoftLimitedMpcTuning;
+  // `good.output_limits` would not compile).
+  static_assert(std::is_same_v<SoftMpc::Tuning, ampc::SoftLimitedMpcTuning<2, 2>>);
+  static_assert(std::is_same_v<Mpc::Tuning, ampc::MpcTuning<2, 2>>);
+  SoftMpc::Tuning s;
+  s.output_limits.y_max(0) = 1;
+  CHECK(soft->configure(sys, s) == MpcStatus::Success);
+  s.output_limits.quadratic_penalty = 0;
+  CHECK(soft->configure(sys, s) == MpcStatus::InvalidLimits);
 
   auto bad_model = sys;
   bad_model.C(1, 1) = std::numeric_limits<double>::infinity();
@@ -348,10 +351,44 @@ TEST_CASE("LinearMpc: configure rejects bad weights, limits and models") {
 TEST_CASE("MpcStatus and OutputWindow names") {
   CHECK(std::string(ampc::to_string(MpcStatus::Success)) == "Success");
   CHECK(std::string(ampc::to_string(MpcStatus::SolverFailed)) == "SolverFailed");
-  CHECK(std::string(ampc::to_string(MpcStatus::InvalidInput)) == "InvalidInput");
+  CHECK(std::string(ampc::to_string(MpcStatus::NonFiniteInput)) == "NonFiniteInput");
   CHECK(std::string(ampc::to_string(MpcStatus::InvalidModel)) == "InvalidModel");
   CHECK(std::string(ampc::to_string(MpcStatus::InvalidWeights)) == "InvalidWeights");
   CHECK(std::string(ampc::to_string(MpcStatus::InvalidLimits)) == "InvalidLimits");
   CHECK(std::string(ampc::to_string(MpcStatus::NotConfigured)) == "NotConfigured");
   CHECK(std::string(ampc::to_string(OutputWindow::NextStep)) == "NextStep");
+}
+
+TEST_CASE("LinearMpc: step(x, Y_d) continues from the controller's own last input") {
+  using Mpc = ampc::LinearMpc<3, 2, 2, 10, 3>;
+  const auto sys =
+      ampc::test::to_fixed<3, 2, 2, double>(ampc::test::random_model(3, 2, 2, 0, 0.9, 11u));
+  Mpc::Tuning tuning;
+  tuning.input_limits.u_min = ampc::Vector<2>::Constant(-0.4);
+  tuning.input_limits.u_max = ampc::Vector<2>::Constant(0.4);
+  tuning.input_limits.du_min = ampc::Vector<2>::Constant(-0.1);
+  tuning.input_limits.du_max = ampc::Vector<2>::Constant(0.1);
+  const auto own = std::make_unique<Mpc>();
+  const auto applied = std::make_unique<Mpc>();
+  REQUIRE(own->configure(sys, tuning) == MpcStatus::Success);
+  REQUIRE(applied->configure(sys, tuning) == MpcStatus::Success);
+  CHECK(own->last_input() == ampc::Vector<2>::Zero());  // the safe input of the limits
+  const Mpc::OutputSequence reference = Mpc::constant_reference(ampc::Vector<2>(1.0, -0.5));
+  CHECK(reference == ampc::constant_reference<10>(ampc::Vector<2>(1.0, -0.5)));
+  ampc::Vector<3> x = ampc::Vector<3>::Zero();
+  ampc::Vector<2> u = ampc::Vector<2>::Zero();
+  for (int k = 0; k < 30; ++k) {
+    const auto& a = own->step(x, reference);
+    const auto& b = applied->step(x, reference, u);
+    REQUIRE(a.status == MpcStatus::Success);
+    CHECK(a.u == b.u);  // bit-identical: the same u_{k-1}
+    CHECK(own->last_input() == a.u);
+    u = b.u;
+    x = sys.A * x + sys.B * u;
+  }
+  // An input that was applied instead (a supervisor halved it) becomes the starting point.
+  const ampc::Vector<2> overridden = 0.5 * own->last_input();
+  const auto& next = own->step(x, reference, overridden);
+  CHECK(own->last_input() == next.u);
+  CHECK(((next.u - overridden).array().abs() <= 0.1 + 1e-12).all());  // one move from it
 }

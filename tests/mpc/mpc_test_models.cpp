@@ -109,14 +109,14 @@ DiscreteStateSpace<4, 2, 2, Scalar> pendulum_model(Scalar dt, bool interleaved) 
   TransferFunction<2, Scalar> g;
   g.numerator << static_cast<Scalar>(J - L * c), Scalar(0), static_cast<Scalar>(k);
   g.denominator << static_cast<Scalar>(J), Scalar(0), static_cast<Scalar>(k);
-  const auto axis = controllable_canonical(g).system;
+  const auto axis = controllable_canonical(g).value;
   auto sys = block_diagonal(axis, axis);
   if (interleaved) {
     Eigen::PermutationMatrix<4, 4, int> swap_middle;
     swap_middle.indices() << 0, 2, 1, 3;  // an involution: the direction does not matter
     sys = permute_states(sys, swap_middle);
   }
-  return discretize_zoh(sys, dt).system;
+  return discretize_zoh(sys, dt).value;
 }
 
 MpcTuning<2, 2> pendulum_like_tuning() {

@@ -142,6 +142,6 @@ TEST_CASE("OffsetFreeMpc: d̂ enters the prediction through Ξ and NaN d̂ is re
   CHECK(ampc::test::relative_error(r.predicted_outputs, y_sim) <= 1e-12);
   const auto& bad =
       mpc->step(x, Mpc::DisturbanceVector(std::numeric_limits<double>::quiet_NaN(), 0), y_ref, u);
-  CHECK(bad.status == ampc::MpcStatus::InvalidInput);
+  CHECK(bad.status == ampc::MpcStatus::NonFiniteInput);
   CHECK(bad.u == u);
 }

@@ -142,7 +142,7 @@ struct SparseMpc {
     const auto solver = std::make_unique<ampc::ActiveSetSolver<Nv, Nc>>();
     const auto& result = solver->solve(*problem);
     status = result.status;
-    if (result.status != ampc::QpStatus::Solved) return {};
+    if (result.status != ampc::QpStatus::Success) return {};
     Eigen::VectorXd du(num_u);
     for (int k = 0; k < M; ++k) {
       du.segment(k * Nu, Nu) =
@@ -182,7 +182,7 @@ void compare_hard_input_limits(double radius, unsigned seed) {
     const Eigen::VectorXd y_ref = ampc::test::random_vector(Ny * P, 3.0, seed + 30 + trial);
     ampc::QpStatus sparse_status{};
     const Eigen::VectorXd du_sparse = Sparse::solve(setup, x, u, y_ref, sparse_status);
-    REQUIRE(sparse_status == ampc::QpStatus::Solved);
+    REQUIRE(sparse_status == ampc::QpStatus::Success);
     const auto& r = mpc->step(x, y_ref, u);
     REQUIRE(r.status == MpcStatus::Success);
     CHECK(ampc::test::relative_error(r.delta_u, du_sparse) <= 1e-8);
@@ -248,13 +248,13 @@ TEST_CASE("LinearMpc soft output limits equal the non-condensed soft and hard fo
         const Eigen::VectorXd y_ref = ampc::test::random_vector(Ny * P, 2.0, base + 30 + trial);
         ampc::QpStatus soft_status{};
         const Eigen::VectorXd du_soft = Soft::solve(setup, x, u, y_ref, soft_status);
-        REQUIRE(soft_status == ampc::QpStatus::Solved);
+        REQUIRE(soft_status == ampc::QpStatus::Success);
         const auto& r = mpc->step(x, y_ref, u);
         REQUIRE(r.status == MpcStatus::Success);
         CHECK(ampc::test::relative_error(r.delta_u, du_soft) <= 1e-8);
         ampc::QpStatus hard_status{};
         const Eigen::VectorXd du_hard = Hard::solve(setup, x, u, y_ref, hard_status);
-        if (hard_status == ampc::QpStatus::Solved) {
+        if (hard_status == ampc::QpStatus::Success) {
           // Exact penalty: no relaxation when the hard limits can be met.
           CHECK(r.slack <= 1e-9);
           CHECK(ampc::test::relative_error(r.delta_u, du_hard) <= 1e-7);

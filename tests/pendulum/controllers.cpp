@@ -16,7 +16,7 @@ using pendulum::ControllerKind;
 ampc::DiscreteStateSpace<4, 2, 2> nominal_model() {
   const auto model = pendulum::make_prediction_model(pendulum::Parameters{});
   REQUIRE(model);
-  return model.system.discrete;
+  return model.value.discrete;
 }
 
 // A reference preview of a constant set-point r (P samples).
@@ -137,8 +137,8 @@ TEST_CASE("controllers: adaptive reports θ̂, dr reports d̂, and the cycles al
       ampc::make_acceleration_parameter_model(model), settings.estimator);
   CHECK(constraints.contains(a.parameters, 1e-9));
   CHECK(constraints.contains(j.parameters, 1e-9));
-  CHECK(a.estimator_ok);
-  CHECK(j.estimator_ok);
+  CHECK(a.estimator_ok());
+  CHECK(j.estimator_ok());
   CHECK(a.has_parameters);
   CHECK_FALSE(a.has_disturbance);
   CHECK(a.parameters.allFinite());
@@ -149,8 +149,10 @@ TEST_CASE("controllers: adaptive reports θ̂, dr reports d̂, and the cycles al
   CHECK_FALSE(n.has_parameters);
   CHECK_FALSE(n.has_disturbance);
   for (const auto* decision : {&a, &d, &n, &j}) {
-    CHECK(decision->solved);
-    CHECK(std::string(decision->status) == "Solved");
+    CHECK(decision->solved());
+    CHECK(decision->mpc_status == ampc::MpcStatus::Success);
+    CHECK(decision->qp_status == ampc::QpStatus::Success);
+    CHECK(decision->estimator_status == ampc::EstimationStatus::Success);
     CHECK(decision->u.allFinite());
   }
 }

@@ -53,7 +53,7 @@ TEST_CASE("prediction model: G(s) = ((1 − L S/J) s² + ω₀²) / (s² + ω₀
   REQUIRE(built);
   const double w2 = p.gravity * p.static_moment() / p.pivot_inertia();
   const double b0 = 1.0 - p.rod_length * p.static_moment() / p.pivot_inertia();
-  for (const auto& tf : built.system.axes) {
+  for (const auto& tf : built.value.axes) {
     CHECK(tf.denominator(0) == doctest::Approx(1.0));
     CHECK(std::abs(tf.denominator(1)) <= 1e-14);
     CHECK(tf.denominator(2) == doctest::Approx(w2).epsilon(1e-13));
@@ -71,7 +71,7 @@ TEST_CASE("prediction model: the realization's transfer matrix equals the linear
     p.joint_damping = damping;  // a damped joint gives the denominator its s term
     const auto built = pendulum::make_prediction_model(p, 0.01);
     REQUIRE(built);
-    const auto& model = built.system;
+    const auto& model = built.value;
     if (damping > 0) CHECK(model.axes[0].denominator(1) > 0.01);
     for (const auto s : points) {
       const auto expected = linearization_response(model.linearization, s);
@@ -87,7 +87,7 @@ TEST_CASE("prediction model: state layout of eq. 10 and non-zero feedthrough") {
   const pendulum::Parameters p;
   const auto built = pendulum::make_prediction_model(p, 0.01);
   REQUIRE(built);
-  const auto& c = built.system.continuous;
+  const auto& c = built.value.continuous;
   ampc::Matrix<2, 4> integrators;
   integrators << 0, 0, 1, 0, 0, 0, 0, 1;
   CHECK(c.A.topRows<2>() == integrators);  // ż₁ = z₂ per axis
@@ -98,10 +98,10 @@ TEST_CASE("prediction model: state layout of eq. 10 and non-zero feedthrough") {
   CHECK(c.A(2, 3) == 0.0);
   CHECK(c.A(3, 0) == 0.0);
   CHECK(c.A(3, 2) == 0.0);
-  CHECK(c.D(0, 0) == doctest::Approx(built.system.axes[0].numerator(0)));
+  CHECK(c.D(0, 0) == doctest::Approx(built.value.axes[0].numerator(0)));
   CHECK(c.D(0, 0) != 0.0);
   CHECK(c.D(0, 1) == 0.0);
-  const auto& d = built.system.discrete;
+  const auto& d = built.value.discrete;
   CHECK(d.dt == 0.01);
   CHECK(d.D == c.D);
   CHECK(d.C == c.C);
@@ -112,9 +112,9 @@ TEST_CASE("prediction model: discrete step response equals the sampled continuou
   const double dt = 0.01;
   const auto built = pendulum::make_prediction_model(p, dt);
   REQUIRE(built);
-  const auto& d = built.system.discrete;
+  const auto& d = built.value.discrete;
   const double w = p.pendulum_frequency();
-  const double b0 = built.system.axes[0].numerator(0);
+  const double b0 = built.value.axes[0].numerator(0);
   // Unit step in x_c at t = 0: r_x(t) = 1 − (1 − b₀) cos(ω₀ t); r_y stays 0.
   ampc::Vector<4> x = ampc::Vector<4>::Zero();
   const pendulum::Vector2 u(1.0, 0.0);

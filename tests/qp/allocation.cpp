@@ -48,11 +48,11 @@ void check_no_allocation(std::uint64_t seed) {
 
   CHECK(allocations == 0);
   int solved = 0;
-  for (const auto s : statuses) solved += s == ampc::QpStatus::Solved;
+  for (const auto s : statuses) solved += s == ampc::QpStatus::Success;
   CHECK(solved > 40);  // the sequence did real work, not only early exits
-  CHECK(statuses[10] == ampc::QpStatus::InvalidInput);
+  CHECK(statuses[10] == ampc::QpStatus::NonFiniteInput);
   CHECK(statuses[12] == ampc::QpStatus::NonConvex);
-  CHECK(statuses[0] == ampc::QpStatus::Solved);
+  CHECK(statuses[0] == ampc::QpStatus::Success);
   CHECK(std::isfinite(residual_sum) == false);  // the NaN problem's residual is +inf
 }
 

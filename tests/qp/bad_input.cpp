@@ -35,14 +35,15 @@ void check_failure_point(const ampc::QpResult<Nv, Nc, Scalar>& r) {
 
 }  // namespace
 
-static_assert(std::string_view(ampc::to_string(ampc::QpStatus::Solved)) == "Solved");
+static_assert(std::string_view(ampc::to_string(ampc::QpStatus::Success)) == "Success");
 static_assert(std::string_view(ampc::to_string(ampc::QpStatus::NumericalIssue)) ==
               "NumericalIssue");
 
 TEST_CASE("bad input: every status has its own name") {
-  const ampc::QpStatus all[] = {ampc::QpStatus::Solved,       ampc::QpStatus::MaxIterations,
-                                ampc::QpStatus::Infeasible,   ampc::QpStatus::NonConvex,
-                                ampc::QpStatus::InvalidInput, ampc::QpStatus::NumericalIssue};
+  const ampc::QpStatus all[] = {
+      ampc::QpStatus::Success,        ampc::QpStatus::MaxIterations, ampc::QpStatus::Infeasible,
+      ampc::QpStatus::NonConvex,      ampc::QpStatus::NotConfigured, ampc::QpStatus::NonFiniteInput,
+      ampc::QpStatus::InvalidInput,   ampc::QpStatus::NumericalIssue};
   for (const auto a : all) {
     for (const auto b : all) {
       CHECK((a == b) == (std::string_view(ampc::to_string(a)) == ampc::to_string(b)));
@@ -50,45 +51,47 @@ TEST_CASE("bad input: every status has its own name") {
   }
 }
 
-TEST_CASE_TEMPLATE("bad input: NaN or Inf in H, g, A or bounds is InvalidInput", Scalar, double,
-                   float) {
+TEST_CASE_TEMPLATE(
+    "bad input: NaN/Inf in H, g, A or bounds is NonFiniteInput, a wrong-sign infinity or an "
+    "asymmetric H InvalidInput",
+    Scalar, double, float) {
   const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
   const Scalar inf = ampc::infinity<Scalar>;
   ampc::ActiveSetSolver<3, 2, Scalar> solver;
-  REQUIRE(solver.solve(good_problem<Scalar>()).status == ampc::QpStatus::Solved);
-  const auto expect_invalid = [&](const ampc::QpProblem<3, 2, Scalar>& p) {
+  REQUIRE(solver.solve(good_problem<Scalar>()).status == ampc::QpStatus::Success);
+  const auto expect = [&](const ampc::QpProblem<3, 2, Scalar>& p, ampc::QpStatus expected) {
     const auto& r = solver.solve(p);
-    CHECK(r.status == ampc::QpStatus::InvalidInput);
+    CHECK(r.status == expected);
     check_failure_point(r);
     // The solver recovers on the next good problem.
-    CHECK(solver.solve(good_problem<Scalar>()).status == ampc::QpStatus::Solved);
+    CHECK(solver.solve(good_problem<Scalar>()).status == ampc::QpStatus::Success);
   };
   for (const Scalar bad : {nan, inf, -inf}) {
     auto p = good_problem<Scalar>();
     p.H(1, 2) = p.H(2, 1) = bad;
-    expect_invalid(p);
+    expect(p, ampc::QpStatus::NonFiniteInput);
     p = good_problem<Scalar>();
     p.g(1) = bad;
-    expect_invalid(p);
+    expect(p, ampc::QpStatus::NonFiniteInput);
     p = good_problem<Scalar>();
     p.A(1, 0) = bad;
-    expect_invalid(p);
+    expect(p, ampc::QpStatus::NonFiniteInput);
   }
   auto p = good_problem<Scalar>();
   p.lb(0) = nan;
-  expect_invalid(p);
+  expect(p, ampc::QpStatus::NonFiniteInput);
   p = good_problem<Scalar>();
   p.ubA(1) = nan;
-  expect_invalid(p);
+  expect(p, ampc::QpStatus::NonFiniteInput);
   p = good_problem<Scalar>();
   p.lb(2) = inf;  // x ≥ +∞ is not a bound
-  expect_invalid(p);
+  expect(p, ampc::QpStatus::InvalidInput);
   p = good_problem<Scalar>();
   p.ubA(0) = -inf;
-  expect_invalid(p);
+  expect(p, ampc::QpStatus::InvalidInput);
   p = good_problem<Scalar>();
   p.H(0, 1) += Scalar(0.1);  // asymmetric
-  expect_invalid(p);
+  expect(p, ampc::QpStatus::InvalidInput);
 }
 
 TEST_CASE_TEMPLATE("bad input: crossed bounds are Infeasible", Scalar, double, float) {
@@ -126,14 +129,15 @@ TEST_CASE_TEMPLATE("bad input: non-positive-definite H is NonConvex", Scalar, do
   CHECK(r.status == ampc::QpStatus::NonConvex);
   check_failure_point(r);
   // resolve() after a rejected Hessian has nothing to work with.
-  CHECK(solver.resolve(good_problem<Scalar>()).status == ampc::QpStatus::InvalidInput);
+  CHECK(solver.resolve(good_problem<Scalar>()).status == ampc::QpStatus::NotConfigured);
 }
 
 TEST_CASE("bad input: no Hessian yet, or invalid settings") {
   ampc::ActiveSetSolver<3, 2> fresh;
   CHECK_FALSE(fresh.has_hessian());
-  CHECK(fresh.resolve(good_problem<double>()).status == ampc::QpStatus::InvalidInput);
-  CHECK(fresh.result().status == ampc::QpStatus::InvalidInput);
+  CHECK(fresh.result().status == ampc::QpStatus::NotConfigured);
+  CHECK(fresh.resolve(good_problem<double>()).status == ampc::QpStatus::NotConfigured);
+  CHECK(fresh.result().status == ampc::QpStatus::NotConfigured);
 
   ampc::QpSettings<double> settings;
   CHECK(settings.is_valid());
@@ -158,7 +162,7 @@ TEST_CASE("bad input: no Hessian yet, or invalid settings") {
   CHECK(r.status == ampc::QpStatus::InvalidInput);
   check_failure_point(r);
   solver.set_settings(ampc::QpSettings<double>{});
-  CHECK(solver.resolve(good_problem<double>()).status == ampc::QpStatus::Solved);
+  CHECK(solver.resolve(good_problem<double>()).status == ampc::QpStatus::Success);
 }
 
 TEST_CASE_TEMPLATE("bad input: the iteration limit gives MaxIterations and a flagged point", Scalar,
@@ -190,7 +194,7 @@ TEST_CASE_TEMPLATE("bad input: the iteration limit gives MaxIterations and a fla
 
   ampc::ActiveSetSolver<4, 1, Scalar> unlimited;
   const auto& full = unlimited.solve(p);
-  REQUIRE(full.status == ampc::QpStatus::Solved);
+  REQUIRE(full.status == ampc::QpStatus::Success);
   CHECK(full.iterations == 4);
   CHECK((full.x - ampc::Vector<4, Scalar>(1, -1, 1, -1)).norm() <= Scalar(1e-5));
 }
@@ -208,7 +212,7 @@ TEST_CASE("bad input: kkt_residual of a non-finite point is infinite") {
 
 // Found by fuzzing (fuzz/corpus/qp_solver/regression_objective_overflow): g near the overflow
 // threshold gives a finite x0 = −H⁻¹g but an infinite objective gᵀx0/2.
-TEST_CASE("bad input: an objective that overflows is NumericalIssue, not Solved with ±Inf") {
+TEST_CASE("bad input: an objective that overflows is NumericalIssue, not Success with ±Inf") {
   ampc::QpProblem<2, 0> p;
   p.H.setIdentity();
   p.g.setConstant(1e308);
@@ -222,7 +226,7 @@ TEST_CASE("bad input: an objective that overflows is NumericalIssue, not Solved 
 
 // Found by fuzzing (regression_badly_scaled_row): a duplicated row with a 1e172 coefficient on a
 // variable fixed by lb == ub is infeasible. Its norm squared overflows, which used to make the
-// row's scaled violation 0 (never a candidate) and the result a wrong Solved.
+// row's scaled violation 0 (never a candidate) and the result a wrong Success.
 TEST_CASE("bad input: a row whose squared norm overflows is still checked (Infeasible)") {
   const double inf = ampc::infinity<double>;
   ampc::QpProblem<4, 3> p;
@@ -243,7 +247,7 @@ TEST_CASE("bad input: a row whose squared norm overflows is still checked (Infea
   CHECK(solver.solve(p).status == ampc::QpStatus::Infeasible);
   // Scaled down by 1e171 the same structure is an ordinary feasible problem, solved.
   p.A(0, 1) = p.A(1, 1) = huge * 1e-172;
-  CHECK(solver.solve(p).status == ampc::QpStatus::Solved);
+  CHECK(solver.solve(p).status == ampc::QpStatus::Success);
 }
 
 // Found by fuzzing (regression_huge_row_small_entry): an equality row with a −4.8e148
@@ -251,7 +255,7 @@ TEST_CASE("bad input: a row whose squared norm overflows is still checked (Infea
 // (that entry is −1.1e-16 instead of ≈ −6e-149), which the huge coefficient turns into an aᵀx
 // residual of 5e132 — the residual of the exact solution rounded to doubles, not an error. The
 // contract measures it against ‖a‖₁‖x‖∞ε; the feasible set itself is checked by distance.
-TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Solved") {
+TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Success") {
   const double inf = ampc::infinity<double>;
   ampc::QpProblem<4, 3> p;
   p.H << 28, 27, 27, 27, 27, 28, 27, 27, 27, 27, 28, 27, 27, 27, 27, 37;
@@ -266,7 +270,7 @@ TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Solv
   p.ub << inf, 8.33333333333333, -1.6456093131914e-190, inf;
   ampc::ActiveSetSolver<4, 3> solver;
   const auto& r = solver.solve(p);
-  REQUIRE(r.status == ampc::QpStatus::Solved);
+  REQUIRE(r.status == ampc::QpStatus::Success);
   // The huge row pins x₄ to (3x₁ + 3x₂)/4.75e148 ≈ 0: its distance to the row's plane is tiny.
   const double distance = std::abs(p.A.row(1).dot(r.x) - p.lbA(1)) / p.A.row(1).norm();
   CHECK(distance <= 1e-15);
@@ -306,7 +310,7 @@ TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue,
   p.lbA << 1.0;
   p.ubA << 1.0;
   const auto& ok = solver.solve(p);
-  REQUIRE(ok.status == ampc::QpStatus::Solved);
+  REQUIRE(ok.status == ampc::QpStatus::Success);
   CHECK(ok.x(0) == doctest::Approx(1.0));
   CHECK(ok.x(1) == doctest::Approx(1.0));
 }

@@ -18,7 +18,7 @@ template <int Nv, int Nc>
 const ampc::QpResult<Nv, Nc>& solve_and_check(ampc::ActiveSetSolver<Nv, Nc>& solver,
                                               const ampc::QpProblem<Nv, Nc>& p) {
   const auto& r = solver.solve(p);
-  REQUIRE(r.status == ampc::QpStatus::Solved);
+  REQUIRE(r.status == ampc::QpStatus::Success);
   CHECK(ampc::test::relative_kkt(p, r) <= 1e-12);
   CHECK(r.active_constraints <= Nv);
   const auto reference = ampc::test::brute_force(p);
@@ -142,7 +142,7 @@ TEST_CASE("degenerate: heavily degenerate random vertices terminate without cycl
     p.ub.setConstant(ampc::infinity<double>);
     for (int i = 0; i < 12; ++i) p.g(i) = 10 * random.normal();
     const auto& r = solver.solve(p);
-    REQUIRE(r.status == ampc::QpStatus::Solved);
+    REQUIRE(r.status == ampc::QpStatus::Success);
     CHECK(r.iterations <= 4 * (12 + 40));
     CHECK(ampc::test::relative_kkt(p, r) <= 1e-10);
   }

@@ -34,7 +34,7 @@ TEST_CASE_TEMPLATE("hand-solved: bound-only QP is the clipped unconstrained mini
   p.ub.setConstant(1);
   ampc::ActiveSetSolver<3, 0, Scalar> solver;
   const auto& r = solver.solve(p);
-  REQUIRE(r.status == ampc::QpStatus::Solved);
+  REQUIRE(r.status == ampc::QpStatus::Success);
   CHECK((r.x - ampc::Vector<3, Scalar>(1, -1, Scalar(0.5))).norm() <= tol<Scalar>());
   // λ_b = H (x - c): −4 at the active upper bound, +1 at the active lower bound.
   CHECK((r.bound_multipliers - ampc::Vector<3, Scalar>(-4, 1, 0)).norm() <= tol<Scalar>() * 10);
@@ -51,7 +51,7 @@ TEST_CASE_TEMPLATE("hand-solved: equality-only QP is the minimum-norm solution",
   p.ubA = p.lbA;
   ampc::ActiveSetSolver<3, 2, Scalar> solver;
   const auto& r = solver.solve(p);
-  REQUIRE(r.status == ampc::QpStatus::Solved);
+  REQUIRE(r.status == ampc::QpStatus::Success);
   CHECK((r.x - ampc::Vector<3, Scalar>(Scalar(1.5), Scalar(0.5), 1)).norm() <= tol<Scalar>());
   CHECK((r.constraint_multipliers - ampc::Vector<2, Scalar>(1, Scalar(0.5))).norm() <=
         tol<Scalar>());
@@ -70,7 +70,7 @@ TEST_CASE_TEMPLATE("hand-solved: all-active vertex of two rows and of a box", Sc
     p.ubA << 4, 6;
     ampc::ActiveSetSolver<2, 2, Scalar> solver;
     const auto& r = solver.solve(p);
-    REQUIRE(r.status == ampc::QpStatus::Solved);
+    REQUIRE(r.status == ampc::QpStatus::Success);
     CHECK((r.x - ampc::Vector<2, Scalar>(Scalar(1.6), Scalar(1.2))).norm() <= tol<Scalar>() * 10);
     CHECK((r.constraint_multipliers - ampc::Vector<2, Scalar>(Scalar(-3.6), Scalar(-1.6))).norm() <=
           tol<Scalar>() * 10);
@@ -87,7 +87,7 @@ TEST_CASE_TEMPLATE("hand-solved: all-active vertex of two rows and of a box", Sc
     p.ubA << 5;
     ampc::ActiveSetSolver<3, 1, Scalar> solver;
     const auto& r = solver.solve(p);
-    REQUIRE(r.status == ampc::QpStatus::Solved);
+    REQUIRE(r.status == ampc::QpStatus::Success);
     CHECK((r.x - ampc::Vector<3, Scalar>(1, -1, 1)).norm() <= tol<Scalar>());
     CHECK((r.bound_multipliers - ampc::Vector<3, Scalar>(-4, 4, -4)).norm() <= tol<Scalar>() * 10);
     CHECK(r.constraint_multipliers(0) == Scalar(0));
@@ -106,7 +106,7 @@ TEST_CASE_TEMPLATE("hand-solved: Nocedal & Wright example 16.4", Scalar, double,
   p.lb.setZero();
   ampc::ActiveSetSolver<2, 3, Scalar> solver;
   const auto& r = solver.solve(p);
-  REQUIRE(r.status == ampc::QpStatus::Solved);
+  REQUIRE(r.status == ampc::QpStatus::Success);
   CHECK((r.x - ampc::Vector<2, Scalar>(Scalar(1.4), Scalar(1.7))).norm() <= tol<Scalar>() * 10);
   CHECK((r.constraint_multipliers - ampc::Vector<3, Scalar>(Scalar(0.8), 0, 0)).norm() <=
         tol<Scalar>() * 10);
@@ -126,11 +126,11 @@ TEST_CASE_TEMPLATE("hand-solved: a two-sided row is active on either side", Scal
     p.g = -c;
     const auto& r = solver.resolve(p);
     if (shift == Scalar(3)) {
-      REQUIRE(r.status == ampc::QpStatus::InvalidInput);  // no Hessian yet
-      REQUIRE(solver.set_hessian(p.H) == ampc::QpStatus::Solved);
+      REQUIRE(r.status == ampc::QpStatus::NotConfigured);  // no Hessian yet
+      REQUIRE(solver.set_hessian(p.H) == ampc::QpStatus::Success);
     }
     const auto& s = solver.resolve(p);
-    REQUIRE(s.status == ampc::QpStatus::Solved);
+    REQUIRE(s.status == ampc::QpStatus::Success);
     const Scalar side = shift > 0 ? Scalar(1) : Scalar(-1);
     const Scalar lambda = -(Scalar(2) * shift + 1 - side) / 2;  // x = c + λ a, a x = side
     CHECK((s.x - (c + lambda * ampc::Vector<2, Scalar>(1, 1))).norm() <= tol<Scalar>() * 10);
@@ -153,7 +153,7 @@ TEST_CASE_TEMPLATE("hand-solved: feasible unconstrained minimizer takes the fast
   p.ubA << 0;  // 2·0.25 − 0.5 = 0: on the boundary, zero multiplier
   ampc::ActiveSetSolver<2, 1, Scalar> solver;
   const auto& r = solver.solve(p);
-  REQUIRE(r.status == ampc::QpStatus::Solved);
+  REQUIRE(r.status == ampc::QpStatus::Success);
   CHECK(r.iterations == 0);
   CHECK(r.active_constraints == 0);
   CHECK((r.x - x0).norm() <= tol<Scalar>());

@@ -67,8 +67,8 @@ Tally run_suite(std::uint64_t seed, int count, bool brute,
     CHECK(cold_result.x.allFinite());
     CHECK(warm_result.x.allFinite());
     if (feasible) {
-      REQUIRE(cold_result.status == ampc::QpStatus::Solved);
-      REQUIRE(warm_result.status == ampc::QpStatus::Solved);
+      REQUIRE(cold_result.status == ampc::QpStatus::Success);
+      REQUIRE(warm_result.status == ampc::QpStatus::Success);
       CHECK(ampc::test::relative_kkt(p, cold_result) <= tol);
       CHECK(ampc::test::relative_kkt(p, warm_result) <= tol);
       const Scalar x_scale = Scalar(1) + cold_result.x.cwiseAbs().maxCoeff();
@@ -85,7 +85,7 @@ Tally run_suite(std::uint64_t seed, int count, bool brute,
     if (brute) {
       const ampc::test::BruteForce reference = ampc::test::brute_force(p);
       CHECK(reference.feasible == feasible);
-      if (reference.feasible && cold_result.status == ampc::QpStatus::Solved) {
+      if (reference.feasible && cold_result.status == ampc::QpStatus::Success) {
         const double scale = 1 + reference.x.cwiseAbs().maxCoeff();
         const Eigen::VectorXd x = cold_result.x.template cast<double>();
         CHECK((x - reference.x).cwiseAbs().maxCoeff() <= 100 * double(tol) * scale);

@@ -35,9 +35,9 @@ SequenceStats run_sequence(std::uint64_t seed, int steps, Change change) {
   ampc::ActiveSetSolver<Nv, Nc> warm;
   ampc::ActiveSetSolver<Nv, Nc> cold;
   const auto& first = cold.solve(p);
-  REQUIRE(first.status == ampc::QpStatus::Solved);
+  REQUIRE(first.status == ampc::QpStatus::Success);
   ampc::Vector<Nv> xf = first.x;  // a feasible point of the first problem
-  REQUIRE(warm.set_hessian(p.H) == ampc::QpStatus::Solved);
+  REQUIRE(warm.set_hessian(p.H) == ampc::QpStatus::Success);
   SequenceStats stats;
   const auto shift = [](auto& lo, auto& hi, const auto& delta) {
     for (int i = 0; i < lo.size(); ++i) {
@@ -75,8 +75,8 @@ SequenceStats run_sequence(std::uint64_t seed, int steps, Change change) {
     const auto warm_result = new_hessian ? warm.solve(p) : warm.resolve(p);
     cold.reset();
     const auto& cold_result = new_hessian ? cold.solve(p) : cold.resolve(p);
-    REQUIRE(cold_result.status == ampc::QpStatus::Solved);
-    REQUIRE(warm_result.status == ampc::QpStatus::Solved);
+    REQUIRE(cold_result.status == ampc::QpStatus::Success);
+    REQUIRE(warm_result.status == ampc::QpStatus::Success);
     CHECK(ampc::test::relative_kkt(p, warm_result) <= 1e-8);
     const double scale = 1 + cold_result.x.cwiseAbs().maxCoeff();
     CHECK((warm_result.x - cold_result.x).cwiseAbs().maxCoeff() <= 1e-7 * scale);
@@ -115,9 +115,9 @@ TEST_CASE("warm start: an unchanged problem re-solves without a working-set chan
     ampc::QpProblem<10, 15> p;
     (void)random.next(p);
     const auto first = solver.solve(p);
-    REQUIRE(first.status == ampc::QpStatus::Solved);
+    REQUIRE(first.status == ampc::QpStatus::Success);
     const auto& again = solver.resolve(p);
-    REQUIRE(again.status == ampc::QpStatus::Solved);
+    REQUIRE(again.status == ampc::QpStatus::Success);
     CHECK(again.iterations == 0);
     CHECK(again.active_constraints == first.active_constraints);
     CHECK((again.x - first.x).cwiseAbs().maxCoeff() <= 1e-12 * (1 + first.x.norm()));
@@ -140,7 +140,7 @@ TEST_CASE("warm start: stale and wrong working sets still solve correctly") {
     cold.reset();
     const auto& c = cold.solve(problem);
     REQUIRE(w.status == c.status);
-    if (c.status == ampc::QpStatus::Solved) {
+    if (c.status == ampc::QpStatus::Success) {
       CHECK((w.x - c.x).norm() <= 1e-12);
       CHECK(ampc::test::relative_kkt(problem, w) <= 1e-12);
     }
@@ -187,13 +187,13 @@ TEST_CASE("warm start: a wrong working set with the same normals (sides swapped)
   for (int n = 0; n < 100; ++n) {
     ampc::QpProblem<20, 20> p;
     (void)random.next(p);
-    REQUIRE(warm.solve(p).status == ampc::QpStatus::Solved);
+    REQUIRE(warm.solve(p).status == ampc::QpStatus::Success);
     p.g = -p.g;
     const auto& w = warm.solve(p);
     const auto& c = cold.solve(p);
     cold.reset();
-    REQUIRE(w.status == ampc::QpStatus::Solved);
-    REQUIRE(c.status == ampc::QpStatus::Solved);
+    REQUIRE(w.status == ampc::QpStatus::Success);
+    REQUIRE(c.status == ampc::QpStatus::Success);
     CHECK((w.x - c.x).cwiseAbs().maxCoeff() <= 1e-7 * (1 + c.x.cwiseAbs().maxCoeff()));
   }
 }

@@ -1,4 +1,3 @@
-#include <ampc/sim/metrics.hpp>
 #include <ampc/sim/signals.hpp>
 
 #include <ampc_test_support.hpp>
@@ -59,30 +58,4 @@ TEST_CASE("quantize: nearest multiple of the resolution") {
     CHECK(std::abs(ampc::sim::quantize(v, 1e-3) - v) <= 0.5e-3 + 1e-15);
   }
   CHECK(ampc::sim::quantize(0.26f, 0.5f) == 0.5f);
-}
-
-TEST_CASE_TEMPLATE("RunningStatistics: equals the direct formulas", Scalar, double, float) {
-  ampc::sim::RunningStatistics<Scalar> stats;
-  CHECK(stats.rms() == 0);
-  double sum = 0, squares = 0, lo = 1e9, hi = -1e9;
-  for (int i = 0; i < 1000; ++i) {
-    const double v = std::sin(0.37 * i) * 2 - 0.3;
-    stats.add(static_cast<Scalar>(v));
-    sum += v;
-    squares += v * v;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  stats.add(std::numeric_limits<Scalar>::quiet_NaN());
-  const double eps = std::is_same_v<Scalar, float> ? 1e-5 : 1e-12;
-  CHECK(stats.count() == 1000);
-  CHECK(stats.rejected() == 1);
-  CHECK(static_cast<double>(stats.mean()) == doctest::Approx(sum / 1000).epsilon(eps * 100));
-  CHECK(static_cast<double>(stats.rms()) ==
-        doctest::Approx(std::sqrt(squares / 1000)).epsilon(eps));
-  CHECK(static_cast<double>(stats.min()) == doctest::Approx(lo).epsilon(eps));
-  CHECK(static_cast<double>(stats.max()) == doctest::Approx(hi).epsilon(eps));
-  CHECK(static_cast<double>(stats.max_abs()) == doctest::Approx(std::max(-lo, hi)).epsilon(eps));
-  stats.reset();
-  CHECK(stats.count() == 0);
 }

@@ -75,7 +75,7 @@ TEST_CASE("ZohPlant: piecewise-constant input equals the exact ZOH discretizatio
     // A square wave with an irregular pattern, so the held value changes at many instants.
     const ampc::Vector<1> u(((k / 7) % 2 == 0 ? 1.0 : -0.5) + 0.01 * (k % 3));
     REQUIRE(plant.advance(u, dt) == ampc::sim::SimStatus::Success);
-    x = discrete.system.next_state(x, u);
+    x = discrete.value.next_state(x, u);
     worst = std::max(worst, (plant.state() - x).norm());
   }
   CHECK(worst <= 1e-10);
@@ -128,7 +128,7 @@ TEST_CASE("ZohPlant: bad input, bad options and failing right-hand sides give st
   using ampc::sim::SimStatus;
   Plant2<Oscillator<double>> plant(Oscillator<double>{}, ampc::Vector<2>(1, 0));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  CHECK(plant.advance(ampc::Vector<1>(nan), 0.1) == SimStatus::InvalidInput);
+  CHECK(plant.advance(ampc::Vector<1>(nan), 0.1) == SimStatus::NonFiniteInput);
   CHECK(plant.advance(ampc::Vector<1>::Zero(), 0.0) == SimStatus::InvalidInput);
   CHECK(plant.advance(ampc::Vector<1>::Zero(), -1.0) == SimStatus::InvalidInput);
   CHECK(plant.advance(ampc::Vector<1>::Zero(), std::numeric_limits<double>::infinity()) ==
@@ -158,7 +158,7 @@ TEST_CASE("ZohPlant: bad input, bad options and failing right-hand sides give st
     return ampc::Vector<1>(x(0) < 0.5 ? 1.0 : std::numeric_limits<double>::quiet_NaN());
   };
   ampc::sim::ZohPlant<1, 1, decltype(poisoned)> nan_plant(poisoned, ampc::Vector<1>::Zero());
-  CHECK(nan_plant.advance(ampc::Vector<1>::Zero(), 1.0) == SimStatus::NonFiniteState);
+  CHECK(nan_plant.advance(ampc::Vector<1>::Zero(), 1.0) == SimStatus::NumericalIssue);
   CHECK(nan_plant.state().allFinite());
   CHECK(nan_plant.state()(0) < 0.5);
   CHECK(nan_plant.state()(0) > 0.49);

@@ -3,18 +3,21 @@
 /// Discrete multi-channel PID (and PD) controller for the inner loops of a cascade, e.g. the
 /// cart-position loop under the paper's MPC (Fig. 4).
 
+#include <ampc/core/status.hpp>
 #include <ampc/core/types.hpp>
 
 #include <cmath>
 
 namespace ampc {
 
-/// Outcome of `PidController::configure` and `PidController::update`.
+/// Outcome of `PidController::configure` and `PidController::update` (codes shared with the
+/// other modules: see <ampc/core/status.hpp>).
 enum class PidStatus {
   Success,               ///< configured / output computed within the limits
   Saturated,             ///< output computed and clipped to the limits in at least one channel
-  NonFiniteInput,        ///< set-point or measurement held NaN/Inf: the previous output is kept
-  InvalidConfiguration,  ///< gains, filter times, limits or dt invalid, or never configured
+  NonFiniteInput,  ///< set-point or measurement held NaN/Inf: the previous output is kept
+  InvalidInput,    ///< configure: gains, filter times, limits or dt invalid (nothing changed)
+  NotConfigured,   ///< update before a successful configure: the previous output is kept
 };
 
 /// Human-readable name of a `PidStatus`.
@@ -26,10 +29,17 @@ enum class PidStatus {
       return "Saturated";
     case PidStatus::NonFiniteInput:
       return "NonFiniteInput";
-    case PidStatus::InvalidConfiguration:
-      return "InvalidConfiguration";
+    case PidStatus::InvalidInput:
+      return "InvalidInput";
+    case PidStatus::NotConfigured:
+      return "NotConfigured";
   }
   return "Unknown";
+}
+
+/// True for `Success` and `Saturated`: an output was computed from this sample.
+[[nodiscard]] constexpr bool succeeded(PidStatus s) noexcept {
+  return s == PidStatus::Success || s == PidStatus::Saturated;
 }
 
 /// Per-channel gains of `PidController`. A PD controller has `integral = 0`.
@@ -62,11 +72,11 @@ class PidController {
   using ChannelVector = Vector<N, Scalar>;  ///< one value per channel
   using Gains = PidGains<N, Scalar>;        ///< gain set
 
-  /// An unconfigured controller: `update` returns `InvalidConfiguration` and a zero output.
+  /// An unconfigured controller: `update` returns `NotConfigured` and a zero output.
   PidController() = default;
 
   /// Validates and installs @p gains for the sample time @p dt (s, > 0) and resets the state.
-  /// @return `InvalidConfiguration` (nothing changed) when a gain or filter time is negative or
+  /// @return `InvalidInput` (nothing changed) when a gain or filter time is negative or
   ///         not finite, a limit is NaN, `output_min > output_max` in a channel, or dt ≤ 0.
   [[nodiscard]] PidStatus configure(const Gains& gains, Scalar dt) noexcept {
     const auto non_negative = [](const ChannelVector& v) {
@@ -77,7 +87,7 @@ class PidController {
                        non_negative(gains.derivative_filter_time) && !gains.output_min.hasNaN() &&
                        !gains.output_max.hasNaN() &&
                        (gains.output_min.array() <= gains.output_max.array()).all();
-    if (!valid) return PidStatus::InvalidConfiguration;
+    if (!valid) return PidStatus::InvalidInput;
     gains_ = gains;
     dt_ = dt;
     filter_pole_ =
@@ -101,13 +111,13 @@ class PidController {
   /// One sample of the control law.
   /// @param setpoint    r_k (N)
   /// @param measurement y_k (N)
-  /// @param output      u_k (N); on `NonFiniteInput` / `InvalidConfiguration` the previous
+  /// @param output      u_k (N); on `NonFiniteInput` / `NotConfigured` the previous
   ///                    (finite) output, zero before the first successful update
   [[nodiscard]] PidStatus update(const ChannelVector& setpoint, const ChannelVector& measurement,
                                  ChannelVector& output) noexcept {
     if (!configured_) {
       output = output_;
-      return PidStatus::InvalidConfiguration;
+      return PidStatus::NotConfigured;
     }
     if (!setpoint.allFinite() || !measurement.allFinite()) {
       output = output_;

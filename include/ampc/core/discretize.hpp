@@ -28,7 +28,7 @@ template <int Nx, int Nu, int Ny, typename Scalar>
     return result;
   }
   if (!sys.is_finite()) {
-    result.status = ModelStatus::NonFiniteModel;
+    result.status = ModelStatus::NonFiniteInput;
     return result;
   }
   Matrix<Nx + Nu, Nx + Nu, Scalar> augmented = Matrix<Nx + Nu, Nx + Nu, Scalar>::Zero();
@@ -36,14 +36,14 @@ template <int Nx, int Nu, int Ny, typename Scalar>
   augmented.template topRightCorner<Nx, Nu>() = sys.B * dt;
   Matrix<Nx + Nu, Nx + Nu, Scalar> phi;
   if (!matrix_exponential(augmented, phi)) {
-    result.status = ModelStatus::NonFiniteModel;
+    result.status = ModelStatus::NumericalIssue;
     return result;
   }
-  result.system.A = phi.template topLeftCorner<Nx, Nx>();
-  result.system.B = phi.template topRightCorner<Nx, Nu>();
-  result.system.C = sys.C;
-  result.system.D = sys.D;
-  result.system.dt = dt;
+  result.value.A = phi.template topLeftCorner<Nx, Nx>();
+  result.value.B = phi.template topRightCorner<Nx, Nu>();
+  result.value.C = sys.C;
+  result.value.D = sys.D;
+  result.value.dt = dt;
   return result;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 /// @file
-/// Status of the setup-time model functions (discretization, realization).
+/// Status of the setup-time model functions (discretization, realization) and their result type.
+
+#include <ampc/core/status.hpp>
 
 namespace ampc {
 
@@ -8,7 +10,10 @@ namespace ampc {
 enum class ModelStatus {
   Success,              ///< the model is valid
   InvalidTimeStep,      ///< dt was not finite and positive
-  NonFiniteModel,       ///< an input matrix/coefficient held NaN/Inf, or the result overflowed
+  NonFiniteInput,       ///< an input matrix/coefficient held NaN/Inf
+  NumericalIssue,       ///< finite inputs, but the result overflowed (e.g. e^{A dt})
+  InvalidInput,         ///< a finite argument outside the contract (e.g. a structure entry
+                        ///< outside its matrix)
   ImproperDenominator,  ///< the transfer function's leading denominator coefficient is zero
 };
 
@@ -19,22 +24,21 @@ enum class ModelStatus {
       return "Success";
     case ModelStatus::InvalidTimeStep:
       return "InvalidTimeStep";
-    case ModelStatus::NonFiniteModel:
-      return "NonFiniteModel";
+    case ModelStatus::NonFiniteInput:
+      return "NonFiniteInput";
+    case ModelStatus::NumericalIssue:
+      return "NumericalIssue";
+    case ModelStatus::InvalidInput:
+      return "InvalidInput";
     case ModelStatus::ImproperDenominator:
       return "ImproperDenominator";
   }
   return "Unknown";
 }
 
-/// A model together with the status of its construction. On failure `system` keeps its
-/// default value (finite and harmless, never NaN); check `status` or `operator bool`.
+/// A model together with the status of its construction (`value` is the model; on failure
+/// it keeps its default, finite and harmless, never NaN); check `status` or `operator bool`.
 template <typename System>
-struct ModelResult {
-  ModelStatus status = ModelStatus::Success;  ///< what happened
-  System system{};                            ///< the model (default-valued on failure)
-  /// True on `ModelStatus::Success`.
-  [[nodiscard]] explicit operator bool() const noexcept { return status == ModelStatus::Success; }
-};
+using ModelResult = Result<System, ModelStatus>;
 
 }  // namespace ampc

@@ -44,7 +44,7 @@ template <int N, typename Scalar>
     const TransferFunction<N, Scalar>& tf) noexcept {
   ModelResult<StateSpace<N, 1, 1, Scalar>> result;
   if (!tf.numerator.allFinite() || !tf.denominator.allFinite()) {
-    result.status = ModelStatus::NonFiniteModel;
+    result.status = ModelStatus::NonFiniteInput;
     return result;
   }
   if (tf.denominator(0) == Scalar(0)) {
@@ -53,7 +53,7 @@ template <int N, typename Scalar>
   }
   const Vector<N + 1, Scalar> a = tf.denominator / tf.denominator(0);
   const Vector<N + 1, Scalar> b = tf.numerator / tf.denominator(0);
-  auto& sys = result.system;
+  auto& sys = result.value;
   sys.A.template topRightCorner<N - 1, N - 1>().setIdentity();
   for (int i = 0; i < N; ++i) {
     sys.A(N - 1, i) = -a(N - i);

@@ -70,12 +70,12 @@ template <int N, typename Scalar>
 
 /// Stores an initial estimate for a filter's `reset`: x0 finite and P0 symmetric positive
 /// definite, else nothing changes.
-/// @return Success, NumericalFailure (non-finite x0) or CovarianceNotPositiveDefinite
+/// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite
 template <int N, typename Scalar>
 [[nodiscard]] EstimationStatus assign_estimate(const Vector<N, Scalar>& x0,
                                                const Matrix<N, N, Scalar>& P0, Vector<N, Scalar>& x,
                                                Matrix<N, N, Scalar>& p) noexcept {
-  if (!x0.allFinite()) return EstimationStatus::NumericalFailure;
+  if (!x0.allFinite()) return EstimationStatus::NonFiniteInput;
   if (!is_positive_definite(P0)) return EstimationStatus::CovarianceNotPositiveDefinite;
   x = x0;
   p = P0;

@@ -46,8 +46,8 @@ class EstimateProjection {
     if (!constraints.is_valid()) return EstimationStatus::InvalidParameters;
     constraints_ = constraints;
     problem_ = Problem{};
-    if (solver_.set_hessian(problem_.H) != QpStatus::Solved) {
-      return EstimationStatus::NumericalFailure;
+    if (solver_.set_hessian(problem_.H) != QpStatus::Success) {
+      return EstimationStatus::NumericalIssue;
     }
     solver_.reset();
     configured_ = true;
@@ -56,15 +56,15 @@ class EstimateProjection {
 
   /// Projects (ẑ, P); the result is @ref projected (ẑ itself when it satisfies every row).
   /// @param z N estimate, finite; @param P N×N covariance, symmetric positive definite
-  /// @return Success; NotConfigured; NumericalFailure (non-finite ẑ or P, the solver did not
-  ///         converge, or its point violates a row by more than √ε relative);
+  /// @return Success; NotConfigured; NonFiniteInput (non-finite ẑ or P); NumericalIssue (the
+  ///         solver did not converge, or its point violates a row by more than √ε relative);
   ///         CovarianceNotPositiveDefinite; ConstraintsInfeasible (the set is
   ///         empty). On failure @ref projected is ẑ when finite, else zero.
   [[nodiscard]] EstimationStatus project(const StateVector& z, const Covariance& P) noexcept {
     active_rows_ = 0;
     projected_ = z.allFinite() ? z : StateVector::Zero();
     if (!configured_) return EstimationStatus::NotConfigured;
-    if (!z.allFinite() || !P.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!z.allFinite() || !P.allFinite()) return EstimationStatus::NonFiniteInput;
     const Vector<Nc, Scalar> slack = constraints_.h - constraints_.G * z;
     if ((slack.array() >= Scalar(0)).all()) return EstimationStatus::Success;
     const Cholesky<N, Scalar> llt(P);
@@ -76,15 +76,15 @@ class EstimateProjection {
       solver_.reset();
       return EstimationStatus::ConstraintsInfeasible;
     }
-    if (qp.status != QpStatus::Solved) {
+    if (qp.status != QpStatus::Success) {
       solver_.reset();
-      return EstimationStatus::NumericalFailure;
+      return EstimationStatus::NumericalIssue;
     }
     const StateVector moved = z + llt.matrixL() * qp.x;
-    if (!moved.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!moved.allFinite()) return EstimationStatus::NumericalIssue;
     // Re-check the solver's answer on the original rows: a row whose norm overflows (entries
     // near the largest finite value) escapes the solver's scaled violation test, and it then
-    // reported Solved at a point violating another row by 1.06 (found by fuzzing). Allowed:
+    // reported Success at a point violating another row by 1.06 (found by fuzzing). Allowed:
     // √ε relative to the row's size at ẑ and z̃; +∞ rows pass (−∞ ≤ anything).
     const Vector<Nc, Scalar> residual = constraints_.G * moved - constraints_.h;
     const Scalar size = z.cwiseAbs().maxCoeff() + moved.cwiseAbs().maxCoeff();
@@ -97,7 +97,7 @@ class EstimateProjection {
       const Scalar allowed = relative * (Scalar(1) + std::abs(constraints_.h(i)) + row_size);
       if (!(residual(i) <= allowed)) {
         solver_.reset();
-        return EstimationStatus::NumericalFailure;
+        return EstimationStatus::NumericalIssue;
       }
     }
     projected_ = moved;

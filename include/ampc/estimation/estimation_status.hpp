@@ -1,6 +1,9 @@
 #pragma once
 /// @file
-/// Status of every estimation call (setup and per-sample), with `to_string`.
+/// Status of every estimation call (setup and per-sample), with `to_string` (codes shared with
+/// the other modules: see <ampc/core/status.hpp>).
+
+#include <ampc/core/status.hpp>
 
 namespace ampc {
 
@@ -11,12 +14,11 @@ enum class EstimationStatus {
   Regularized,           ///< succeeded, but a covariance needed diagonal jitter before its Cholesky
                          ///< factorization (UKF sigma points); see `succeeded`
   NotConfigured,         ///< `configure` has not succeeded yet; nothing was changed
-  NonFiniteInput,        ///< the input u held NaN/Inf; the call was rejected
-  NonFiniteMeasurement,  ///< the measurement y held NaN/Inf; the update was rejected
+  NonFiniteInput,        ///< an argument (u, y, x0, P0, ẑ) held NaN/Inf; the call was rejected
   InnovationNotPositiveDefinite,  ///< the innovation covariance S was not SPD; update skipped
   CovarianceNotPositiveDefinite,  ///< a state covariance was not SPD (initial P, or a UKF P
                                   ///< that stayed non-factorizable after jitter); call rejected
-  NumericalFailure,   ///< the result would have been non-finite (overflow, or a model callable
+  NumericalIssue,   ///< the result would have been non-finite (overflow, or a model callable
                       ///< returned NaN/Inf); the call was rejected
   InvalidModel,       ///< setup: model matrices non-finite or dt not finite and positive
   InvalidCovariance,  ///< setup: Q not finite symmetric positive semidefinite, or R not finite
@@ -45,14 +47,12 @@ enum class EstimationStatus {
       return "NotConfigured";
     case EstimationStatus::NonFiniteInput:
       return "NonFiniteInput";
-    case EstimationStatus::NonFiniteMeasurement:
-      return "NonFiniteMeasurement";
     case EstimationStatus::InnovationNotPositiveDefinite:
       return "InnovationNotPositiveDefinite";
     case EstimationStatus::CovarianceNotPositiveDefinite:
       return "CovarianceNotPositiveDefinite";
-    case EstimationStatus::NumericalFailure:
-      return "NumericalFailure";
+    case EstimationStatus::NumericalIssue:
+      return "NumericalIssue";
     case EstimationStatus::InvalidModel:
       return "InvalidModel";
     case EstimationStatus::InvalidCovariance:

@@ -83,7 +83,7 @@ class KalmanFilter {
   /// steady-state covariance at the next predict or update).
   /// @param x0 Nx initial estimate, finite
   /// @param P0 Nx×Nx initial covariance, symmetric positive definite
-  /// @return Success, NumericalFailure (non-finite x0) or CovarianceNotPositiveDefinite
+  /// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite
   [[nodiscard]] EstimationStatus reset(const StateVector& x0, const StateCovariance& P0) noexcept {
     return detail::assign_estimate(x0, P0, x_, p_);
   }
@@ -129,14 +129,14 @@ class KalmanFilter {
   /// Time update with the input applied over the coming sample:
   /// \f$\hat x \leftarrow A\hat x + B u,\ P \leftarrow A P A^T + Q\f$.
   /// @param u Nu input, finite
-  /// @return Success, NotConfigured, NonFiniteInput, NumericalFailure (overflow) or
+  /// @return Success, NotConfigured, NonFiniteInput, NumericalIssue (overflow) or
   ///         CovarianceNotPositiveDefinite (round-off made P indefinite); on failure nothing
   ///         changes
   [[nodiscard]] EstimationStatus predict(const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     if (!u.allFinite()) return EstimationStatus::NonFiniteInput;
     const StateVector x = model_.A * x_ + model_.B * u;
-    if (!x.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!x.allFinite()) return EstimationStatus::NumericalIssue;
     if (mode_ == KalmanGainMode::SteadyState) {
       x_ = x;
       p_ = steady_.prior;
@@ -144,7 +144,7 @@ class KalmanFilter {
     }
     StateCovariance p = model_.A * p_ * model_.A.transpose() + q_;
     detail::symmetrize(p);
-    if (!p.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!p.allFinite()) return EstimationStatus::NumericalIssue;
     if (!detail::is_acceptable_covariance(p))
       return EstimationStatus::CovarianceNotPositiveDefinite;
     x_ = x;
@@ -157,24 +157,24 @@ class KalmanFilter {
   /// is consistent).
   /// @param y Ny measurement, finite
   /// @param u Nu input in effect when y was measured (enters through D), finite
-  /// @return Success, NotConfigured, NonFiniteInput, NonFiniteMeasurement,
+  /// @return Success, NotConfigured, NonFiniteInput (u or y),
   ///         InnovationNotPositiveDefinite, CovarianceNotPositiveDefinite (round-off made the
-  ///         Joseph-form P indefinite) or NumericalFailure; on failure nothing changes
+  ///         Joseph-form P indefinite) or NumericalIssue; on failure nothing changes
   [[nodiscard]] EstimationStatus update(const OutputVector& y, const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     if (!u.allFinite()) return EstimationStatus::NonFiniteInput;
-    if (!y.allFinite()) return EstimationStatus::NonFiniteMeasurement;
+    if (!y.allFinite()) return EstimationStatus::NonFiniteInput;
     const OutputVector nu = y - model_.C * x_ - model_.D * u;
     if (mode_ == KalmanGainMode::SteadyState) {
       const StateVector x = x_ + steady_.gain * nu;
-      if (!x.allFinite() || !nu.allFinite()) return EstimationStatus::NumericalFailure;
+      if (!x.allFinite() || !nu.allFinite()) return EstimationStatus::NumericalIssue;
       commit(x, steady_.posterior, nu, steady_.s, steady_.gain, steady_.s_llt);
       return EstimationStatus::Success;
     }
     const Matrix<Ny, Nx, Scalar> cp = model_.C * p_;
     OutputCovariance s = cp * model_.C.transpose() + r_;
     detail::symmetrize(s);
-    if (!s.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!s.allFinite()) return EstimationStatus::NumericalIssue;
     const Cholesky<Ny, Scalar> llt(s);
     if (!llt.ok()) return EstimationStatus::InnovationNotPositiveDefinite;
     // K = P Cᵀ S⁻¹, i.e. Kᵀ = S⁻¹ (C P) because P and S are symmetric.
@@ -182,7 +182,7 @@ class KalmanFilter {
     const StateVector x = x_ + k * nu;
     const StateCovariance p = joseph(p_, k);
     if (!x.allFinite() || !p.allFinite() || !nu.allFinite()) {
-      return EstimationStatus::NumericalFailure;
+      return EstimationStatus::NumericalIssue;
     }
     if (!detail::is_acceptable_covariance(p))
       return EstimationStatus::CovarianceNotPositiveDefinite;

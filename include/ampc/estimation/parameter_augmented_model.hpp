@@ -3,8 +3,12 @@
 /// Parameter-augmented model of the adaptive MPC (the paper's eq. 8–12): a nominal discrete
 /// model whose A and B depend affinely on parameters θ, with the extended state [x; θ].
 
+#include <ampc/core/model_status.hpp>
 #include <ampc/core/state_space.hpp>
 #include <ampc/estimation/disturbance_model.hpp>
+
+#include <array>
+#include <cstddef>
 
 namespace ampc {
 
@@ -16,7 +20,8 @@ namespace ampc {
 /// \f$f(x_e, u) = [A(\theta) x + B(\theta) u;\ \theta]\f$ (constant parameters; their
 /// random-walk noise is the θ block of the filter's Q; optionally decaying towards 0, see
 /// `set_parameter_leakage`), \f$h(x_e, u) = C x + D u\f$.
-/// The structure matrices \f$A_i, B_i\f$ are constant; the paper's eq. 10 choice is
+/// The structure matrices \f$A_i, B_i\f$ are constant; entrywise structures of any size come
+/// from `make_entrywise_parameter_model`, the paper's eq. 10 choice is
 /// `make_acceleration_parameter_model`. The current \f$A(\hat\theta), B(\hat\theta)\f$ go to
 /// the adaptive MPC through `system`.
 /// @tparam Nx states, @tparam Nu inputs, @tparam Ny outputs, @tparam Np parameters
@@ -197,30 +202,59 @@ template <int Nx, int Nu, int Ny, int Np, int Nd, typename Scalar>
   return joint;
 }
 
+/// Where one parameter enters an entrywise structure: \f$\theta_i\f$ is added to one entry of A
+/// or of B (\f$A_i\f$ or \f$B_i\f$ is the unit matrix of that entry), the kind of structure of
+/// eq. 10.
+struct ParameterEntry {
+  /// The matrix that the parameter enters.
+  enum class Target { A, B };
+  Target matrix = Target::A;  ///< A or B
+  int row = 0;                ///< 0-based row
+  int column = 0;             ///< 0-based column
+};
+
+/// The parameter model on @p nominal whose parameter i adds to the entry `entries[i]` (any Nx,
+/// Nu, Np; e.g. uncertain accelerations of a mechanical model).
+/// @return the model, or InvalidInput (and a model without structure) when an entry lies
+///         outside its matrix
+template <int Nx, int Nu, int Ny, std::size_t Np, typename Scalar>
+[[nodiscard]] ModelResult<ParameterAugmentedModel<Nx, Nu, Ny, int(Np), Scalar>>
+make_entrywise_parameter_model(const DiscreteStateSpace<Nx, Nu, Ny, Scalar>& nominal,
+                               const std::array<ParameterEntry, Np>& entries) noexcept {
+  using Model = ParameterAugmentedModel<Nx, Nu, Ny, int(Np), Scalar>;
+  ModelResult<Model> result{ModelStatus::Success, Model(nominal)};
+  for (int i = 0; i < int(Np); ++i) {
+    const ParameterEntry& e = entries[static_cast<std::size_t>(i)];
+    const bool in_a = e.matrix == ParameterEntry::Target::A;
+    const int columns = in_a ? Nx : Nu;
+    if (e.row < 0 || e.row >= Nx || e.column < 0 || e.column >= columns) {
+      return {ModelStatus::InvalidInput, Model(nominal)};
+    }
+    typename Model::StateMatrix ai = Model::StateMatrix::Zero();
+    typename Model::InputMatrix bi = Model::InputMatrix::Zero();
+    (in_a ? ai(e.row, e.column) : bi(e.row, e.column)) = Scalar(1);
+    static_cast<void>(result.value.set_structure(i, ai, bi));
+  }
+  return result;
+}
+
 /// The paper's eq. 10 structure for Nx = 4, Nu = 2 (parameters acting on the accelerations,
 /// rows 3–4 of the canonical-form model), 1-based positions:
-/// θ₁ → A(3,1), θ₂ → A(4,2), θ₃ → A(3,3), θ₄ → A(4,4), θ₅ → B(3,1), θ₆ → B(4,2).
+/// θ₁ → A(3,1), θ₂ → A(4,2), θ₃ → A(3,3), θ₄ → A(4,4), θ₅ → B(3,1), θ₆ → B(4,2); an instance of
+/// @ref make_entrywise_parameter_model.
 /// @param nominal discrete model with Nx = 4, Nu = 2 (any Ny)
 /// @return ParameterAugmentedModel<4, 2, Ny, 6> (θ index i is the paper's θ_{i+1})
 template <int Ny, typename Scalar>
 [[nodiscard]] ParameterAugmentedModel<4, 2, Ny, 6, Scalar> make_acceleration_parameter_model(
     const DiscreteStateSpace<4, 2, Ny, Scalar>& nominal) noexcept {
-  using Model = ParameterAugmentedModel<4, 2, Ny, 6, Scalar>;
-  Model model(nominal);
-  // (row, column) of each θ in A (θ₁…θ₄) and B (θ₅, θ₆), 0-based.
-  constexpr int a_entries[4][2] = {{2, 0}, {3, 1}, {2, 2}, {3, 3}};
-  constexpr int b_entries[2][2] = {{2, 0}, {3, 1}};
-  for (int i = 0; i < 6; ++i) {
-    typename Model::StateMatrix ai = Model::StateMatrix::Zero();
-    typename Model::InputMatrix bi = Model::InputMatrix::Zero();
-    if (i < 4) {
-      ai(a_entries[i][0], a_entries[i][1]) = Scalar(1);
-    } else {
-      bi(b_entries[i - 4][0], b_entries[i - 4][1]) = Scalar(1);
-    }
-    static_cast<void>(model.set_structure(i, ai, bi));
-  }
-  return model;
+  using Target = ParameterEntry::Target;
+  constexpr std::array<ParameterEntry, 6> eq10{{{Target::A, 2, 0},
+                                               {Target::A, 3, 1},
+                                               {Target::A, 2, 2},
+                                               {Target::A, 3, 3},
+                                               {Target::B, 2, 0},
+                                               {Target::B, 3, 1}}};
+  return make_entrywise_parameter_model(nominal, eq10).value;  // every entry is inside A, B
 }
 
 }  // namespace ampc

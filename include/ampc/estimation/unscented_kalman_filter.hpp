@@ -113,7 +113,7 @@ class UnscentedKalmanFilter {
   /// Sets the estimate and its covariance.
   /// @param x0 Nx initial estimate, finite
   /// @param P0 Nx×Nx initial covariance, symmetric positive definite
-  /// @return Success, NumericalFailure (non-finite x0) or CovarianceNotPositiveDefinite
+  /// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite
   [[nodiscard]] EstimationStatus reset(const StateVector& x0, const StateCovariance& P0) noexcept {
     return detail::assign_estimate(x0, P0, x_, p_);
   }
@@ -121,9 +121,9 @@ class UnscentedKalmanFilter {
   /// Replaces the estimate and keeps its covariance, e.g. with the projection of the estimate
   /// onto constraints (`EstimateProjection`) after an update.
   /// @param x Nx new estimate, finite
-  /// @return Success, or NumericalFailure (nothing changes) for a non-finite x
+  /// @return Success, or NonFiniteInput (nothing changes) for a non-finite x
   [[nodiscard]] EstimationStatus set_state(const StateVector& x) noexcept {
-    if (!x.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!x.allFinite()) return EstimationStatus::NonFiniteInput;
     x_ = x;
     return EstimationStatus::Success;
   }
@@ -131,7 +131,7 @@ class UnscentedKalmanFilter {
   /// Time update through f with the input applied over the coming sample.
   /// @param u Nu input, finite
   /// @return Success, Regularized, NotConfigured, NonFiniteInput,
-  ///         CovarianceNotPositiveDefinite or NumericalFailure (f returned NaN/Inf); on failure
+  ///         CovarianceNotPositiveDefinite or NumericalIssue (f returned NaN/Inf); on failure
   ///         nothing changes
   [[nodiscard]] EstimationStatus predict(const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
@@ -139,11 +139,11 @@ class UnscentedKalmanFilter {
     const EstimationStatus drawn = sigma_.generate(x_, p_);
     if (!succeeded(drawn)) return drawn;
     for (int i = 0; i < num_sigma_points; ++i) propagated_.col(i) = f_(sigma_.point(i), u);
-    if (!propagated_.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!propagated_.allFinite()) return EstimationStatus::NumericalIssue;
     const StateVector x = sigma_.mean_of(propagated_);
     StateCovariance p = sigma_.covariance_of(propagated_, x, propagated_, x) + q_;
     detail::symmetrize(p);
-    if (!x.allFinite() || !p.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!x.allFinite() || !p.allFinite()) return EstimationStatus::NumericalIssue;
     // A negative centre weight (small α) can make the sample covariance indefinite.
     if (!detail::is_acceptable_covariance(p))
       return EstimationStatus::CovarianceNotPositiveDefinite;
@@ -155,22 +155,22 @@ class UnscentedKalmanFilter {
   /// Measurement update through h; stores the innovation ν = y − ŷ, S, K and NIS.
   /// @param y Ny measurement, finite
   /// @param u Nu input in effect when y was measured, finite
-  /// @return Success, Regularized, NotConfigured, NonFiniteInput, NonFiniteMeasurement,
-  ///         CovarianceNotPositiveDefinite, InnovationNotPositiveDefinite or NumericalFailure;
+  /// @return Success, Regularized, NotConfigured, NonFiniteInput (u or y),
+  ///         CovarianceNotPositiveDefinite, InnovationNotPositiveDefinite or NumericalIssue;
   ///         on failure nothing changes
   [[nodiscard]] EstimationStatus update(const OutputVector& y, const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     if (!u.allFinite()) return EstimationStatus::NonFiniteInput;
-    if (!y.allFinite()) return EstimationStatus::NonFiniteMeasurement;
+    if (!y.allFinite()) return EstimationStatus::NonFiniteInput;
     const EstimationStatus drawn = sigma_.generate(x_, p_);
     if (!succeeded(drawn)) return drawn;
     for (int i = 0; i < num_sigma_points; ++i) measured_.col(i) = h_(sigma_.point(i), u);
-    if (!measured_.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!measured_.allFinite()) return EstimationStatus::NumericalIssue;
     const OutputVector y_mean = sigma_.mean_of(measured_);
     OutputCovariance s = sigma_.covariance_of(measured_, y_mean, measured_, y_mean) + r_;
     detail::symmetrize(s);
     const GainMatrix cross = sigma_.covariance_of(sigma_.points(), x_, measured_, y_mean);
-    if (!s.allFinite()) return EstimationStatus::NumericalFailure;
+    if (!s.allFinite()) return EstimationStatus::NumericalIssue;
     const Cholesky<Ny, Scalar> llt(s);
     if (!llt.ok()) return EstimationStatus::InnovationNotPositiveDefinite;
     // K = P_xy S⁻¹, i.e. Kᵀ = S⁻¹ P_xyᵀ with S symmetric.
@@ -180,7 +180,7 @@ class UnscentedKalmanFilter {
     StateCovariance p = p_ - k * s * k.transpose();
     detail::symmetrize(p);
     if (!x.allFinite() || !p.allFinite() || !nu.allFinite()) {
-      return EstimationStatus::NumericalFailure;
+      return EstimationStatus::NumericalIssue;
     }
     // P − K S Kᵀ is not a Joseph form: with extreme data round-off can make it indefinite.
     if (!detail::is_acceptable_covariance(p))

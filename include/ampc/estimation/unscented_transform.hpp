@@ -161,7 +161,7 @@ struct UnscentedTransformResult {
 /// @param g  the function, `TransformFunction`
 /// @param mean N, @param covariance N×N symmetric PSD, @param parameters α, β, κ
 /// @return the statistics; on a failed status (including InvalidParameters, or
-///         NumericalFailure when g returned NaN/Inf) they stay zero
+///         NumericalIssue when g returned NaN/Inf) they stay zero
 template <int N, typename Scalar, typename G>
 requires TransformFunction<G, N, Scalar>
 [[nodiscard]] auto unscented_transform(
@@ -181,7 +181,7 @@ requires TransformFunction<G, N, Scalar>
   Matrix<M, 2 * N + 1, Scalar> y;
   for (int i = 0; i < 2 * N + 1; ++i) y.col(i) = g(sigma.point(i));
   if (!y.allFinite()) {
-    result.status = EstimationStatus::NumericalFailure;
+    result.status = EstimationStatus::NumericalIssue;
     return result;
   }
   result.status = generated;

@@ -1,6 +1,9 @@
 #pragma once
 /// @file
-/// Status codes of the fuzzy-arithmetic module and a value-plus-status result type.
+/// Status codes of the fuzzy-arithmetic module (codes shared with the other modules: see
+/// <ampc/core/status.hpp>) and its value-plus-status result type.
+
+#include <ampc/core/status.hpp>
 
 namespace ampc::fuzzy {
 
@@ -84,16 +87,8 @@ enum class FuzzyStatus {
   return "Unknown";
 }
 
-/// A value together with the status of the call that produced it. On failure @ref value keeps
-/// its default (finite, never NaN); check @ref status or `operator bool`.
+/// A value together with the status of the call that produced it (@ref ampc::Result).
 template <typename T>
-struct FuzzyResult {
-  /// Success, or why the call failed.
-  FuzzyStatus status = FuzzyStatus::Success;
-  /// The result; meaningful only when @ref status is Success.
-  T value{};
-  /// True when @ref status is FuzzyStatus::Success.
-  [[nodiscard]] explicit operator bool() const noexcept { return status == FuzzyStatus::Success; }
-};
+using FuzzyResult = Result<T, FuzzyStatus>;
 
 }  // namespace ampc::fuzzy

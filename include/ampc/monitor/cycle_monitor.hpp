@@ -2,6 +2,8 @@
 /// @file
 /// Allocation-free statistics of a real-time loop's cycle durations and statuses.
 
+#include <ampc/monitor/running_statistics.hpp>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -38,10 +40,7 @@ class CycleMonitor {
       ++invalid_;
       return;
     }
-    ++count_;
-    sum_ += d;
-    max_ = std::max(max_, d);
-    min_ = count_ == 1 ? d : std::min(min_, d);
+    durations_.add(d);
     if (d > period_) ++misses_;
     if (!succeeded) ++failures_;
     if (range_ > 0 && d < range_) {
@@ -53,7 +52,7 @@ class CycleMonitor {
   }
 
   /// Number of valid cycles recorded.
-  [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
+  [[nodiscard]] std::uint64_t count() const noexcept { return durations_.count(); }
   /// Cycles longer than the period.
   [[nodiscard]] std::uint64_t deadline_misses() const noexcept { return misses_; }
   /// Cycles recorded with `succeeded == false`.
@@ -61,11 +60,13 @@ class CycleMonitor {
   /// Non-finite or negative durations that were rejected.
   [[nodiscard]] std::uint64_t invalid_samples() const noexcept { return invalid_; }
   /// Mean duration in seconds (0 before the first cycle).
-  [[nodiscard]] double mean() const noexcept { return count_ ? sum_ / double(count_) : 0.0; }
+  [[nodiscard]] double mean() const noexcept { return durations_.mean(); }
   /// Longest duration in seconds.
-  [[nodiscard]] double max() const noexcept { return max_; }
+  [[nodiscard]] double max() const noexcept { return durations_.max(); }
   /// Shortest duration in seconds.
-  [[nodiscard]] double min() const noexcept { return min_; }
+  [[nodiscard]] double min() const noexcept { return durations_.min(); }
+  /// Count, mean, RMS, min and max of the valid durations (s).
+  [[nodiscard]] const RunningStatistics<double>& durations() const noexcept { return durations_; }
   /// The deadline in seconds.
   [[nodiscard]] double period() const noexcept { return period_; }
   /// Width of one histogram bin in seconds: the resolution of `percentile`.
@@ -73,14 +74,15 @@ class CycleMonitor {
 
   /// The q-quantile (0 < q ≤ 1) in seconds, histogram-based (see the class comment).
   [[nodiscard]] double percentile(double q) const noexcept {
-    if (count_ == 0 || !(q > 0)) return 0.0;
-    const auto rank = static_cast<std::uint64_t>(std::ceil(std::min(q, 1.0) * double(count_)));
+    const std::uint64_t count = durations_.count();
+    if (count == 0 || !(q > 0)) return 0.0;
+    const auto rank = static_cast<std::uint64_t>(std::ceil(std::min(q, 1.0) * double(count)));
     std::uint64_t seen = 0;
     for (int b = 0; b < Bins; ++b) {
       seen += histogram_[static_cast<std::size_t>(b)];
-      if (seen >= rank) return std::min(max_, double(b + 1) * bin_width());
+      if (seen >= rank) return std::min(max(), double(b + 1) * bin_width());
     }
-    return max_;
+    return max();
   }
   /// The 99th percentile in seconds, histogram-based.
   [[nodiscard]] double p99() const noexcept { return percentile(0.99); }
@@ -92,14 +94,11 @@ class CycleMonitor {
   double period_;
   double range_;
   std::array<std::uint64_t, Bins> histogram_{};
+  RunningStatistics<double> durations_{};
   std::uint64_t overflow_ = 0;
-  std::uint64_t count_ = 0;
   std::uint64_t misses_ = 0;
   std::uint64_t failures_ = 0;
   std::uint64_t invalid_ = 0;
-  double sum_ = 0;
-  double max_ = 0;
-  double min_ = 0;
 };
 
 }  // namespace ampc

@@ -3,3 +3,4 @@
 /// The monitor module: run-time statistics for users' control loops.
 
 #include <ampc/monitor/cycle_monitor.hpp>
+#include <ampc/monitor/running_statistics.hpp>

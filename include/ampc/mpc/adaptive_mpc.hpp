@@ -3,7 +3,7 @@
 /// The adaptive MPC of the paper (eq. 8–10): the prediction model, and with it H(θ) and F(θ),
 /// is updated every step.
 
-#include <ampc/mpc/detail/condensed_mpc.hpp>
+#include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
 
@@ -31,16 +31,10 @@ namespace ampc {
 /// Everything else (limits, soft limits, failure policy) is as for @ref LinearMpc; a non-finite
 /// or overflowing model gives InvalidModel with the safe input.
 template <int Nx, int Nu, int Ny, int P, int M, typename Scalar = double, int Pc = 0>
-class AdaptiveMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar> {
-  using Base = detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>;
+class AdaptiveMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
+  using Base = CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc>;
 
  public:
-  using Base::accepted_A;
-  using Base::accepted_B;
-  using Base::model_radius_bound;
-  using Base::rejected_models;
-  using Base::set_validity_policy;
-  using Base::validity_policy;
   using typename Base::InputMatrix;
   using typename Base::InputVector;
   using typename Base::Model;
@@ -49,34 +43,34 @@ class AdaptiveMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>
   using typename Base::StateMatrix;
   using typename Base::StateVector;
   using typename Base::Tuning;
-  using typename Base::ValidityPolicy;
-
-  /// Default QP settings; not configured (step returns the safe input with NotConfigured).
-  AdaptiveMpc() noexcept = default;
-  /// @param settings iteration limit and tolerances of the bundled QP solver
-  explicit AdaptiveMpc(const QpSettings<Scalar>& settings) noexcept : Base(settings) {}
+  using Base::Base;
 
   /// Validates the tuning and builds the prediction and H for the nominal model (θ = 0).
   /// @param model  nominal model of eq. 4–5; its C and D are used by every step (eq. 9)
-  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, soft output limits
-  ///               (used only with Pc > 0) and the output window
+  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
+  ///               (and the soft output limits when Pc > 0)
   /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const Tuning& tuning) noexcept {
-    return Base::configure_model(model, Matrix<Nx, 0, Scalar>(), tuning);
+    return Base::configure(model, Matrix<Nx, 0, Scalar>(), tuning);
   }
 
-  /// One adaptive control step (eq. 7 with H(θ), F(θ); eq. 8–10).
+  /// One adaptive control step (eq. 7 with H(θ), F(θ); eq. 8–10) from the controller's last
+  /// input.
   /// @param A      current \f$A + \Delta A(\hat\theta)\f$ (Nx×Nx)
   /// @param B      current \f$B + \Delta B(\hat\theta)\f$ (Nx×Nu)
   /// @param x      estimated state \f$\hat x_k\f$ (Nx)
   /// @param y_ref  reference preview \f$Y_d\f$ (P·Ny)
-  /// @param u_prev previous input \f$u_{k-1}\f$ (Nu)
   /// @return as @ref LinearMpc::step, plus InvalidModel for a non-finite or overflowing model;
   ///         `model_check` says whether (A, B) or the last accepted model predicted
   [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
+                                   const OutputSequence& y_ref) noexcept {
+    return Base::step(A, B, x, Vector<0, Scalar>(), y_ref);
+  }
+  /// As above from the input @p u_prev that was really applied at k−1 (Nu).
+  [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
                                    const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
-    return Base::step_adapted(A, B, x, Vector<0, Scalar>(), y_ref, u_prev);
+    return Base::step(A, B, x, Vector<0, Scalar>(), y_ref, u_prev);
   }
 };
 

@@ -3,7 +3,7 @@
 /// The adaptive MPC with disturbance rejection: eq. 8–10 and eq. 13–15 combined, for the joint
 /// estimate x_e = [x; d; θ].
 
-#include <ampc/mpc/detail/condensed_mpc.hpp>
+#include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
 
@@ -22,17 +22,11 @@ namespace ampc {
 /// @ref OffsetFreeMpc.
 /// @tparam Nd number of disturbances (columns of E)
 template <int Nx, int Nu, int Ny, int Nd, int P, int M, typename Scalar = double, int Pc = 0>
-class AdaptiveOffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scalar> {
-  using Base = detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scalar>;
+class AdaptiveOffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
+  using Base = CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc>;
 
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
-  using Base::accepted_A;
-  using Base::accepted_B;
-  using Base::model_radius_bound;
-  using Base::rejected_models;
-  using Base::set_validity_policy;
-  using Base::validity_policy;
   using typename Base::DisturbanceMatrix;
   using typename Base::DisturbanceVector;
   using typename Base::InputMatrix;
@@ -43,35 +37,31 @@ class AdaptiveOffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, 
   using typename Base::StateMatrix;
   using typename Base::StateVector;
   using typename Base::Tuning;
-  using typename Base::ValidityPolicy;
+  using Base::Base;
 
-  /// Default QP settings; not configured (step returns the safe input with NotConfigured).
-  AdaptiveOffsetFreeMpc() noexcept = default;
-  /// @param settings iteration limit and tolerances of the bundled QP solver
-  explicit AdaptiveOffsetFreeMpc(const QpSettings<Scalar>& settings) noexcept : Base(settings) {}
-
-  /// Validates the tuning and builds the prediction and H for the nominal model (θ = 0).
-  /// @param model  nominal model of eq. 4–5 (its C, D are used by every step)
-  /// @param E      disturbance input matrix of eq. 13 (Nx×Nd), fixed
-  /// @param tuning as for @ref AdaptiveMpc
+  /// Validates the tuning and builds the prediction (with Ξ) and H for the nominal model.
+  /// @param model  nominal model; its C and D are used by every step
+  /// @param E      disturbance input matrix (Nx×Nd), constant
+  /// @param tuning as for @ref OffsetFreeMpc::configure
   /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const DisturbanceMatrix& E,
                                     const Tuning& tuning) noexcept {
-    return Base::configure_model(model, E, tuning);
+    return Base::configure(model, E, tuning);
   }
 
-  /// One control step with the current model and disturbance estimate.
-  /// @param A      current \f$A(\hat\theta)\f$ (Nx×Nx)
-  /// @param B      current \f$B(\hat\theta)\f$ (Nx×Nu)
-  /// @param x      estimated state \f$\hat x_k\f$ (Nx)
-  /// @param d      estimated disturbance \f$\hat d\f$ (Nd), held over the horizon
-  /// @param y_ref  reference preview \f$Y_d\f$ (P·Ny)
-  /// @param u_prev previous input \f$u_{k-1}\f$ (Nu)
-  /// @return as @ref AdaptiveMpc::step
+  /// One step with the adapted model (A(θ̂), B(θ̂)) and the disturbance estimate d̂, from the
+  /// controller's last input.
+  /// @return as @ref AdaptiveMpc::step; NaN/Inf in d gives NonFiniteInput with the safe input
+  [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
+                                   const DisturbanceVector& d,
+                                   const OutputSequence& y_ref) noexcept {
+    return Base::step(A, B, x, d, y_ref);
+  }
+  /// As above from the input @p u_prev that was really applied at k−1 (Nu).
   [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
                                    const DisturbanceVector& d, const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
-    return Base::step_adapted(A, B, x, d, y_ref, u_prev);
+    return Base::step(A, B, x, d, y_ref, u_prev);
   }
 };
 

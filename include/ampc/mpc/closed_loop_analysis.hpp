@@ -10,7 +10,7 @@
 #include <ampc/core/state_space.hpp>
 #include <ampc/core/types.hpp>
 #include <ampc/mpc/condensing.hpp>
-#include <ampc/mpc/detail/condensed_mpc.hpp>
+#include <ampc/mpc/condensed_mpc.hpp>
 #include <ampc/mpc/mpc_result.hpp>
 #include <ampc/mpc/prediction.hpp>
 #include <ampc/mpc/tuning.hpp>
@@ -154,14 +154,14 @@ template <int Nx, int Nu, int Ny, int Nd, int P, int M, typename Scalar>
 }
 
 /// The unconstrained law (@ref UnconstrainedGain) of a configured LinearMpc, OffsetFreeMpc or
-/// AdaptiveMpc (any controller derived from `detail::CondensedMpc`), from its current
+/// AdaptiveMpc (any controller, i.e. any @ref CondensedMpc), from its current
 /// `prediction()`, `tuning().Q` and `hessian()`. For an AdaptiveMpc these belong to the model of
 /// its last step (the nominal model after `configure`); for another frozen θ use the
 /// (model, E, tuning) overload.
 /// @return the gain, or NotConfigured / InvalidWeights / InvalidModel (gains zero)
 template <int Nx, int Nu, int Ny, int Nd, int P, int M, int Pc, typename Scalar>
 [[nodiscard]] UnconstrainedGain<Nx, Nu, Ny, Nd, P, Scalar> unconstrained_gain(
-    const detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scalar>& mpc) noexcept {
+    const CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc>& mpc) noexcept {
   if (!mpc.is_configured()) return UnconstrainedGain<Nx, Nu, Ny, Nd, P, Scalar>{};
   return detail::gain_from_hessian(mpc.prediction(), mpc.tuning().Q, mpc.hessian());
 }

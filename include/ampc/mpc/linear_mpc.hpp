@@ -2,7 +2,7 @@
 /// @file
 /// The nominal linear MPC of the paper (eq. 4–7) in the condensed Δu formulation.
 
-#include <ampc/mpc/detail/condensed_mpc.hpp>
+#include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
 
@@ -24,8 +24,8 @@ namespace ampc {
 /// @tparam Pc constraint horizon of the soft output limits (0: none; the QP then has Nu·M
 ///         variables and Nu·M rows, otherwise Nu·M + 1 variables and Nu·M + 2·Pc·Ny rows).
 template <int Nx, int Nu, int Ny, int P, int M, typename Scalar = double, int Pc = 0>
-class LinearMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar> {
-  using Base = detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar>;
+class LinearMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
+  using Base = CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc>;
 
  public:
   using typename Base::InputVector;
@@ -34,31 +34,31 @@ class LinearMpc : public detail::CondensedMpc<Nx, Nu, Ny, 0, P, M, Pc, Scalar> {
   using typename Base::Result;
   using typename Base::StateVector;
   using typename Base::Tuning;
-
-  /// Default QP settings; not configured (step returns the safe input with NotConfigured).
-  LinearMpc() noexcept = default;
-  /// @param settings iteration limit and tolerances of the bundled QP solver
-  explicit LinearMpc(const QpSettings<Scalar>& settings) noexcept : Base(settings) {}
+  using Base::Base;
 
   /// Validates the tuning, builds the prediction matrices and H, and factorizes H.
   /// @param model  discrete model of eq. 4–5 (dt is not used)
-  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, soft output limits
-  ///               (used only with Pc > 0) and the output window
+  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
+  ///               (and the soft output limits when Pc > 0)
   /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const Tuning& tuning) noexcept {
-    return Base::configure_model(model, Matrix<Nx, 0, Scalar>(), tuning);
+    return Base::configure(model, Matrix<Nx, 0, Scalar>(), tuning);
   }
 
-  /// One control step (eq. 7): the optimal ΔU for the estimated state and the reference.
+  /// One control step (eq. 7) from the controller's last input: the optimal ΔU for the
+  /// estimated state and the reference.
   /// @param x      estimated state \f$\hat x_k\f$ (Nx)
   /// @param y_ref  reference preview \f$Y_d\f$ over the output window (P·Ny, stacked per step;
-  ///               see @ref constant_reference)
-  /// @param u_prev previous input \f$u_{k-1}\f$ (Nu)
+  ///               see @ref CondensedMpc::constant_reference)
   /// @return the result held by the controller (valid until the next step); on failure the
   ///         safe input of @ref MpcResult with the status flag, never NaN
+  [[nodiscard]] const Result& step(const StateVector& x, const OutputSequence& y_ref) noexcept {
+    return Base::step(x, Vector<0, Scalar>(), y_ref);
+  }
+  /// As above from the input @p u_prev that was really applied at k−1 (Nu).
   [[nodiscard]] const Result& step(const StateVector& x, const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
-    return Base::step_nominal(x, Vector<0, Scalar>(), y_ref, u_prev);
+    return Base::step(x, Vector<0, Scalar>(), y_ref, u_prev);
   }
 };
 

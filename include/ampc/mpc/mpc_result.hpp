@@ -8,12 +8,13 @@
 
 namespace ampc {
 
-/// Outcome of an MPC setup (`configure`) or step. Every status other than Success returned by
+/// Outcome of an MPC setup (`configure`) or step (codes shared with the other modules: see
+/// <ampc/core/status.hpp>). Every status other than Success returned by
 /// a step comes with the documented safe input (see @ref MpcResult), never NaN.
 enum class MpcStatus {
   Success,         ///< setup accepted / QP solved: u = u_{k-1} + Δu_k
-  SolverFailed,    ///< the QP did not return Solved (see MpcResult::qp_status): safe input
-  InvalidInput,    ///< NaN/Inf in x̂, d̂, Y_d or u_{k-1}: safe input
+  SolverFailed,    ///< the QP did not return Success (see MpcResult::qp_status): safe input
+  NonFiniteInput,  ///< NaN/Inf in x̂, d̂, Y_d or u_{k-1}: safe input
   InvalidModel,    ///< NaN/Inf model matrices or an overflowing prediction (setup or adaptive step)
   InvalidWeights,  ///< setup: Q not symmetric PSD, R not symmetric PD, or H not positive definite
   InvalidLimits,   ///< setup: crossed or NaN limits, Δu limits excluding 0, bad penalties
@@ -27,8 +28,8 @@ enum class MpcStatus {
       return "Success";
     case MpcStatus::SolverFailed:
       return "SolverFailed";
-    case MpcStatus::InvalidInput:
-      return "InvalidInput";
+    case MpcStatus::NonFiniteInput:
+      return "NonFiniteInput";
     case MpcStatus::InvalidModel:
       return "InvalidModel";
     case MpcStatus::InvalidWeights:
@@ -55,8 +56,8 @@ template <int Nu, int Ny, int P, int M, typename Scalar = double>
 struct MpcResult {
   /// Success, or why the step failed (then @ref u is the safe input described above).
   MpcStatus status = MpcStatus::NotConfigured;
-  /// Status of the QP; InvalidInput when the step was rejected before the QP was called.
-  QpStatus qp_status = QpStatus::InvalidInput;
+  /// Status of the QP; NotConfigured when the step was rejected before the QP was posed.
+  QpStatus qp_status = QpStatus::NotConfigured;
   int iterations = 0;                                 ///< QP working-set changes
   Vector<Nu, Scalar> u = Vector<Nu, Scalar>::Zero();  ///< input to apply, u_k (Nu)
   /// \f$\Delta U = [\Delta u_k; \dots; \Delta u_{k+M-1}]\f$ (Nu·M).

@@ -3,7 +3,7 @@
 /// The MPC with disturbance rejection of the paper (eq. 13–15): offset-free tracking with an
 /// estimated disturbance.
 
-#include <ampc/mpc/detail/condensed_mpc.hpp>
+#include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
 
@@ -24,8 +24,8 @@ namespace ampc {
 /// Everything else (limits, soft limits, failure policy, sizes) is as for @ref LinearMpc.
 /// @tparam Nd number of disturbances (columns of E)
 template <int Nx, int Nu, int Ny, int Nd, int P, int M, typename Scalar = double, int Pc = 0>
-class OffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scalar> {
-  using Base = detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scalar>;
+class OffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
+  using Base = CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc>;
 
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
@@ -37,33 +37,33 @@ class OffsetFreeMpc : public detail::CondensedMpc<Nx, Nu, Ny, Nd, P, M, Pc, Scal
   using typename Base::Result;
   using typename Base::StateVector;
   using typename Base::Tuning;
-
-  /// Default QP settings; not configured (step returns the safe input with NotConfigured).
-  OffsetFreeMpc() noexcept = default;
-  /// @param settings iteration limit and tolerances of the bundled QP solver
-  explicit OffsetFreeMpc(const QpSettings<Scalar>& settings) noexcept : Base(settings) {}
+  using Base::Base;
 
   /// Validates the tuning, builds Ψ, Γ, Θ, Ξ and H, and factorizes H.
   /// @param model  discrete model of eq. 13–14 without the disturbance term
   /// @param E      disturbance input matrix of eq. 13 (Nx×Nd); E = B models input disturbances
-  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, soft output limits
-  ///               (used only with Pc > 0) and the output window
+  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
+  ///               (and the soft output limits when Pc > 0)
   /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const DisturbanceMatrix& E,
                                     const Tuning& tuning) noexcept {
-    return Base::configure_model(model, E, tuning);
+    return Base::configure(model, E, tuning);
   }
 
-  /// One control step (eq. 15).
+  /// One control step (eq. 15) from the controller's last input.
   /// @param x      estimated state \f$\hat x_k\f$ (Nx)
   /// @param d      estimated disturbance \f$\hat d\f$ (Nd), held over the horizon
   /// @param y_ref  reference preview \f$Y_d\f$ (P·Ny)
-  /// @param u_prev previous input \f$u_{k-1}\f$ (Nu)
-  /// @return as @ref LinearMpc::step; NaN/Inf in d gives InvalidInput with the safe input
+  /// @return as @ref LinearMpc::step; NaN/Inf in d gives NonFiniteInput with the safe input
+  [[nodiscard]] const Result& step(const StateVector& x, const DisturbanceVector& d,
+                                   const OutputSequence& y_ref) noexcept {
+    return Base::step(x, d, y_ref);
+  }
+  /// As above from the input @p u_prev that was really applied at k−1 (Nu).
   [[nodiscard]] const Result& step(const StateVector& x, const DisturbanceVector& d,
                                    const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
-    return Base::step_nominal(x, d, y_ref, u_prev);
+    return Base::step(x, d, y_ref, u_prev);
   }
 };
 

@@ -85,14 +85,14 @@ class Prediction {
   /// Allocation-free; used in the adaptive MPC's hot path.
   /// @param A Nx×Nx, @param B Nx×Nu, @param C Ny×Nx, @param D Ny×Nu, @param E Nx×Nd
   /// @param window which P outputs Y holds (sets the offset s: 0 for CurrentStep, 1 for NextStep)
-  /// @return ModelStatus::NonFiniteModel if an input holds NaN/Inf or the prediction
+  /// @return NonFiniteInput if an input holds NaN/Inf, NumericalIssue if the prediction
   ///         overflowed (the stored matrices are then not meaningful), else Success.
   [[nodiscard]] ModelStatus build(const StateMatrix& A, const InputMatrix& B, const OutputMatrix& C,
                                   const FeedthroughMatrix& D, const DisturbanceMatrix& E,
                                   OutputWindow window) noexcept {
     window_ = window;
     if (!(A.allFinite() && B.allFinite() && C.allFinite() && D.allFinite() && E.allFinite())) {
-      return ModelStatus::NonFiniteModel;
+      return ModelStatus::NonFiniteInput;
     }
     const int s = shift();
     const int n_max = P - 1 + s;
@@ -113,7 +113,7 @@ class Prediction {
       w = next;
     }
     const bool finite = psi_.allFinite() && steps_.allFinite() && xi_.allFinite();
-    return finite ? ModelStatus::Success : ModelStatus::NonFiniteModel;
+    return finite ? ModelStatus::Success : ModelStatus::NumericalIssue;
   }
 
   /// \f$Y_{free} = \Psi x_k + \Gamma u_{k-1} + \Xi d\f$: the prediction for ΔU = 0.

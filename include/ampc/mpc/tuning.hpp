@@ -13,17 +13,25 @@
 namespace ampc {
 
 /// Everything `configure` needs besides the model. The paper's values are Q = diag(10, 10),
-/// R = diag(80, 80).
+/// R = diag(80, 80). Controllers with soft output limits (Pc > 0) take
+/// @ref SoftLimitedMpcTuning instead, so limits cannot be given to a controller that would
+/// ignore them.
 template <int Nu, int Ny, typename Scalar = double>
 struct MpcTuning {
   /// Output weight Q of eq. 6 (Ny×Ny), symmetric positive semidefinite.
   Matrix<Ny, Ny, Scalar> Q = Matrix<Ny, Ny, Scalar>::Identity();
   /// Move weight R of eq. 6 (Nu×Nu), symmetric positive definite.
   Matrix<Nu, Nu, Scalar> R = Matrix<Nu, Nu, Scalar>::Identity();
-  InputLimits<Nu, Scalar> input_limits{};    ///< hard limits on u and Δu
-  OutputLimits<Ny, Scalar> output_limits{};  ///< soft limits; only with a constraint horizon Pc > 0
+  InputLimits<Nu, Scalar> input_limits{};  ///< hard limits on u and Δu
   /// Output window of the cost: eq. 6 literally (default) or y_{k+1} … y_{k+P}.
   OutputWindow window = OutputWindow::CurrentStep;
+};
+
+/// The tuning of a controller with a constraint horizon Pc > 0: @ref MpcTuning plus the soft
+/// output limits over the first Pc predicted outputs (the controller's `Tuning` type).
+template <int Nu, int Ny, typename Scalar = double>
+struct SoftLimitedMpcTuning : MpcTuning<Nu, Ny, Scalar> {
+  OutputLimits<Ny, Scalar> output_limits{};  ///< soft limits with their penalties
 };
 
 namespace detail {

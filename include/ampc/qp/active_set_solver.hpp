@@ -55,14 +55,14 @@ class ActiveSetSolver {
   using VariableVector = Vector<Nv, Scalar>;     ///< a vector over the variables (Nv)
   using HessianMatrix = Matrix<Nv, Nv, Scalar>;  ///< H (Nv×Nv)
 
-  /// Default settings; no Hessian yet (resolve() returns InvalidInput until one is set).
+  /// Default settings; no Hessian yet (resolve() returns NotConfigured until one is set).
   ActiveSetSolver() noexcept = default;
   /// @param settings iteration limit and tolerances (checked by every solve: InvalidInput if bad)
   explicit ActiveSetSolver(const Settings& settings) noexcept : settings_(settings) {}
 
   /// Validates and factorizes the Nv×Nv Hessian for later @ref resolve calls; the warm-start
   /// working set is kept (it is re-added on the new factor).
-  /// @return Solved when accepted; InvalidInput for NaN/Inf or an asymmetric H
+  /// @return Success when accepted; NonFiniteInput for NaN/Inf; InvalidInput for an asymmetric H
   ///         (\f$|H_{ij}-H_{ji}| > \sqrt{\varepsilon}\max|H|\f$; the lower triangle is used);
   ///         NonConvex when H is not numerically positive definite
   ///         (Cholesky fails or \f$\min_i L_{ii}^2 \le N_v\,\varepsilon \max_i H_{ii}\f$).
@@ -84,7 +84,7 @@ class ActiveSetSolver {
         scale = std::max(scale, std::abs(lower));
       }
     }
-    if (!finite) return QpStatus::InvalidInput;
+    if (!finite) return QpStatus::NonFiniteInput;
     if (asymmetry > std::sqrt(eps) * scale) return QpStatus::InvalidInput;
     H_ = H;
     const Cholesky<Nv, Scalar> llt(H_);
@@ -98,7 +98,7 @@ class ActiveSetSolver {
     J0_ = Hinv_.transpose();
     resolves_since_setup_ = 0;
     has_hessian_ = true;
-    return QpStatus::Solved;
+    return QpStatus::Success;
   }
 
   /// Factorizes `problem.H` (@ref set_hessian) and solves; the working set of the previous call
@@ -107,24 +107,29 @@ class ActiveSetSolver {
   [[nodiscard]] const Result& solve(const Problem& problem) noexcept {
     iterations_ = 0;
     const QpStatus setup = set_hessian(problem.H);
-    if (setup != QpStatus::Solved) return fail(setup);
+    if (setup != QpStatus::Success) return fail(setup);
     return resolve(problem);
   }
 
   /// The hot path: solves `problem` with the Hessian of the last successful @ref set_hessian /
   /// @ref solve (`problem.H` is ignored), warm-started from the previous working set.
-  /// @return InvalidInput when no Hessian is set, the settings are invalid, or g, A or a bound
-  ///         holds NaN/Inf (or lb = +∞, ub = −∞, or −H⁻¹g overflows); Infeasible for crossed
-  ///         bounds or an empty
-  ///         feasible set; otherwise Solved or MaxIterations.
+  /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings or
+  ///         lb = +∞ / ub = −∞; NonFiniteInput when g, A or a bound holds NaN/Inf;
+  ///         NumericalIssue when finite data overflow (−H⁻¹g, A x₀); Infeasible for crossed
+  ///         bounds or an empty feasible set; otherwise Success or MaxIterations.
   [[nodiscard]] const Result& resolve(const Problem& problem) noexcept {
     iterations_ = 0;
-    if (!has_hessian_ || !settings_.is_valid()) return fail(QpStatus::InvalidInput);
+    if (!has_hessian_) return fail(QpStatus::NotConfigured);
+    if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
     const QpStatus input = check_bounds(problem);
-    if (input == QpStatus::InvalidInput) return fail(input);
+    if (input != QpStatus::Success && input != QpStatus::Infeasible) return fail(input);
     unconstrained_minimizer(problem.g);
     detail::multiply(problem.A, x0_, ax_);
-    if (!x0_.allFinite() || !ax_.allFinite()) return fail(QpStatus::InvalidInput);  // g or A
+    if (!x0_.allFinite() || !ax_.allFinite()) {
+      // Off the hot path: tell NaN/Inf in g or A from an overflow of finite data.
+      const bool finite_data = problem.g.allFinite() && problem.A.allFinite();
+      return fail(finite_data ? QpStatus::NumericalIssue : QpStatus::NonFiniteInput);
+    }
     if (input == QpStatus::Infeasible) {
       x_ = x0_;
       factor_.reset(J0_);
@@ -138,7 +143,7 @@ class ActiveSetSolver {
     QpStatus status = QpStatus::Infeasible;
     if (working_set_size_ > 0) {
       status = iterate(problem, /*warm=*/true);
-      if (status != QpStatus::Solved && iterations_ < settings_.max_iterations) {
+      if (status != QpStatus::Success && iterations_ < settings_.max_iterations) {
         status = iterate(problem, /*warm=*/false);
       }
     } else {
@@ -230,26 +235,30 @@ class ActiveSetSolver {
     return settings_.primal_tolerance * (Scalar(1) + std::abs(bound));
   }
 
-  /// Checks the bounds: InvalidInput for NaN or wrong-sign infinities, Infeasible for crossed
+  /// Checks the bounds: NonFiniteInput for NaN, InvalidInput for wrong-sign infinities,
+  /// Infeasible for crossed
   /// bounds. A branch-free loop the compiler can vectorize (it runs on every call). g and A are
   /// checked through x0 = −H⁻¹g and A x0 instead: IEEE arithmetic makes every entry of x0
   /// non-finite when one of g is (H⁻¹ has a positive diagonal, and 0·∞ is NaN), and a row of A x0
   /// non-finite when one of its coefficients is.
   [[nodiscard]] QpStatus check_bounds(const Problem& p) const noexcept {
     const Scalar tol = settings_.primal_tolerance;
-    int invalid = 0;  // int flags: branch-free, and no bitwise-on-bool warnings
+    int not_a_number = 0;  // int flags: branch-free, and no bitwise-on-bool warnings
+    int invalid = 0;
     int crossed = 0;
     const auto check = [&](const auto& lo, const auto& hi) {
       for (int i = 0; i < lo.size(); ++i) {
-        // `<` and `>` are false for NaN, so this also rejects NaN bounds.
+        not_a_number |= int(lo(i) != lo(i)) | int(hi(i) != hi(i));
+        // `<` and `>` are false for NaN, so this also flags NaN bounds.
         invalid |= int(!(lo(i) < infinity<Scalar>)) | int(!(hi(i) > -infinity<Scalar>));
         crossed |= int(lo(i) - hi(i) > tol * (Scalar(1) + std::abs(hi(i))));
       }
     };
     check(p.lb, p.ub);
     check(p.lbA, p.ubA);
+    if (not_a_number) return QpStatus::NonFiniteInput;
     if (invalid) return QpStatus::InvalidInput;
-    return crossed ? QpStatus::Infeasible : QpStatus::Solved;
+    return crossed ? QpStatus::Infeasible : QpStatus::Success;
   }
 
   /// x0_ = −H⁻¹g. The first resolve after set_hessian uses the factor twice (J0 J0ᵀ g); from the
@@ -356,7 +365,7 @@ class ActiveSetSolver {
   /// g)\f$, dropping members whose multipliers are negative until the set is dual feasible (each
   /// drop counts as an iteration). Sets x_ and u_.
   [[nodiscard]] QpStatus solve_on_working_set(const Problem& p) noexcept {
-    QpStatus status = QpStatus::Solved;
+    QpStatus status = QpStatus::Success;
     factor_.project(p.g, w_);
     for (;;) {
       const int k = working_set_size_;
@@ -510,7 +519,7 @@ class ActiveSetSolver {
         members_[k] = {c.id, c.sign, norm, is_equality(p, c.id)};
         u_(k) = u_new;
         working_set_size_ = k + 1;
-        return QpStatus::Solved;
+        return QpStatus::Success;
       }
       factor_.remove(blocking, d_);
       erase_member(blocking);
@@ -536,26 +545,26 @@ class ActiveSetSolver {
     for (;;) {
       if (resolve_needed) {
         const QpStatus status = solve_on_working_set(p);
-        if (status != QpStatus::Solved) return status;
+        if (status != QpStatus::Success) return status;
         resolve_needed = false;
         changed = false;
       }
       const Candidate c = most_violated(p);
       if (c.id < 0) {
-        if (!changed) return QpStatus::Solved;
+        if (!changed) return QpStatus::Success;
         resolve_needed = true;
         continue;
       }
       if (iterations_ >= settings_.max_iterations) return QpStatus::MaxIterations;
       const QpStatus status = add_constraint(p, c);
-      if (status != QpStatus::Solved) return status;
+      if (status != QpStatus::Success) return status;
       changed = true;
     }
   }
 
   [[nodiscard]] const Result& finish_unconstrained(const Problem& p) noexcept {
     clear_working_set();
-    result_.status = QpStatus::Solved;
+    result_.status = QpStatus::Success;
     result_.x = x0_;
     result_.bound_multipliers.setZero();
     result_.constraint_multipliers.setZero();
@@ -569,7 +578,7 @@ class ActiveSetSolver {
   }
 
   /// Members are never re-tested by most_violated (they hold by construction). With badly
-  /// scaled data round-off can still break one, so a Solved result re-checks them: each side
+  /// scaled data round-off can still break one, so a Success result re-checks them: each side
   /// holds to the primal tolerance plus the round-off of aᵀx at a computed x, 4·Nv·ε·‖a‖₁‖x‖∞.
   [[nodiscard]] bool working_set_holds(const Problem& p) const noexcept {
     const Scalar roundoff = Scalar(4 * Nv) * std::numeric_limits<Scalar>::epsilon() *
@@ -588,7 +597,7 @@ class ActiveSetSolver {
   [[nodiscard]] const Result& finish(QpStatus status, const Problem& p) noexcept {
     // A numerical failure of the iteration (a non-finite step) leaves no meaningful point.
     if (status == QpStatus::NumericalIssue) return fail(status);
-    if (status == QpStatus::Solved && !working_set_holds(p)) return fail(QpStatus::NumericalIssue);
+    if (status == QpStatus::Success && !working_set_holds(p)) return fail(QpStatus::NumericalIssue);
     result_.status = status;
     result_.x = x_;
     result_.bound_multipliers.setZero();
@@ -607,7 +616,7 @@ class ActiveSetSolver {
     // From x itself, not the dual iteration's running value: that one is a difference of terms
     // of size gᵀH⁻¹g, which cancels to nothing when huge gradients are held by active sides.
     result_.objective = Scalar(0.5) * x_.dot(H_ * x_) + p.g.dot(x_);
-    if (status == QpStatus::Solved) {
+    if (status == QpStatus::Success) {
       factor_valid_ = true;
     } else {
       clear_working_set();

@@ -138,7 +138,8 @@ class ZohPlant {
   /// @param duration interval length in seconds, finite and > 0
   [[nodiscard]] SimStatus advance(const InputVector& u, Scalar duration) noexcept {
     if (!options_valid_) return SimStatus::InvalidOptions;
-    if (!u.allFinite() || !positive_finite(duration)) return SimStatus::InvalidInput;
+    if (!u.allFinite()) return SimStatus::NonFiniteInput;
+    if (!positive_finite(duration)) return SimStatus::InvalidInput;
     u_ = u;
     const Scalar t_end = t_ + duration;
     auto system = [this](const StateVector& x, StateVector& dxdt, Scalar t) {
@@ -148,7 +149,7 @@ class ZohPlant {
     // is stale: evaluate it afresh.
     StateVector dxdt = rhs_(x_, u_, t_);
     ++statistics_.rhs_evaluations;
-    if (!dxdt.allFinite()) return SimStatus::NonFiniteState;
+    if (!dxdt.allFinite()) return SimStatus::NumericalIssue;
 
     StateVector x_next;
     StateVector dxdt_next;
@@ -177,7 +178,7 @@ class ZohPlant {
             (finite ? std::max(Scalar(0.2), safety * std::pow(err, -exponent)) : Scalar(0.1));
         const Scalar smallest =
             Scalar(16) * std::numeric_limits<Scalar>::epsilon() * std::max(Scalar(1), std::abs(t_));
-        if (h < smallest) return finite ? SimStatus::StepSizeUnderflow : SimStatus::NonFiniteState;
+        if (h < smallest) return finite ? SimStatus::StepSizeUnderflow : SimStatus::NumericalIssue;
       }
     }
     step_ = h;

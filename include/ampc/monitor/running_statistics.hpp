@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// Running statistics of a simulated signal (e.g. the quadratic tracking error
-/// \f$e_r = \|r_d - r\|_2^2\f$ of Fig. 8, a deflection or a cart travel).
+/// Running statistics of a sample stream: a simulated signal (e.g. the quadratic tracking error
+/// \f$e_r = \|r_d - r\|_2^2\f$ of Fig. 8, a deflection or a cart travel) or the cycle
+/// durations of @ref ampc::CycleMonitor.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-namespace ampc::sim {
+namespace ampc {
 
 /// Count, mean, root mean square, minimum, maximum and maximum magnitude of a sample stream.
 /// `add` is O(1), `noexcept` and allocation-free; non-finite samples are counted in
@@ -69,4 +70,4 @@ class RunningStatistics {
   Scalar max_ = Scalar(0);
 };
 
-}  // namespace ampc::sim
+}  // namespace ampc

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// The engine shared by LinearMpc, OffsetFreeMpc and AdaptiveMpc: the condensed Δu-QP of
-/// eq. 7 / 15 with input limits and optional soft output limits, its per-step update and the
-/// failure policy. Not a public entry point; use the three controllers.
+/// The MPC engine: the condensed Δu-QP of eq. 7 / 15 with input limits and optional soft
+/// output limits, its per-step update (fixed or adapted model) and the failure policy. The four
+/// controllers (LinearMpc, OffsetFreeMpc, AdaptiveMpc, AdaptiveOffsetFreeMpc) are this engine
+/// with the arguments of their formulation.
 
 #include <ampc/core/model_status.hpp>
 #include <ampc/core/state_space.hpp>
@@ -19,14 +20,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
-namespace ampc::detail {
+namespace ampc {
 
-/// Base of the three controllers: public types and accessors; the derived classes expose
-/// `configure` and `step` with their own arguments. QP layout. Variables: ΔU (Nu·M), then the slack
-/// ε when Pc > 0. Rows: the Nu·M cumulative input rows (block m: Σ_{i≤m} Δu_i), then per
-/// soft-limited output (j < Pc, i < Ny) an upper row [Θ_{ji}, −1] and a lower row [Θ_{ji}, +1].
-template <int Nx, int Nu, int Ny, int Nd, int P, int M, int Pc, typename Scalar>
+/// Condensed MPC engine for \f$x_{k+1} = A x_k + B u_k + E d\f$, \f$y = C x + D u\f$ with a
+/// disturbance d held over the horizon (Nd = 0: none), minimizing eq. 6 over ΔU subject to hard
+/// u/Δu limits and, with Pc > 0, soft output limits over the first Pc predicted outputs.
+///
+/// - @ref configure builds the prediction and H and factorizes H once.
+/// - @ref step with the stored model (eq. 7 / 15) solves the warm-started QP; the overload
+///   with A, B (eq. 8–10) first checks the adapted model against the @ref ModelValidityPolicy
+///   and, when accepted, rebuilds the prediction and H(θ) and refactorizes.
+/// - Each step uses the controller's own last input as \f$u_{k-1}\f$; the overloads with
+///   `u_applied` take the input that was really applied instead (e.g. after an actuator
+///   saturated or a supervisor overrode it), which then becomes the controller's last input.
+///
+/// The controllers LinearMpc, OffsetFreeMpc, AdaptiveMpc and AdaptiveOffsetFreeMpc are this
+/// engine with their formulation's arguments. Every member is `noexcept`; `step` is
+/// allocation-free; failures follow the policy documented on @ref MpcResult.
+///
+/// QP layout. Variables: ΔU (Nu·M), then the slack ε when Pc > 0. Rows: the Nu·M cumulative
+/// input rows (block m: Σ_{i≤m} Δu_i), then per soft-limited output (j < Pc, i < Ny) an upper
+/// row [Θ_{ji}, −1] and a lower row [Θ_{ji}, +1].
+/// @tparam Nx states, @tparam Nu inputs, @tparam Ny outputs, @tparam Nd disturbances (≥ 0),
+/// @tparam P prediction horizon, @tparam M control horizon (1 ≤ M ≤ P), @tparam Scalar double or
+/// float, @tparam Pc constraint horizon of the soft output limits (0: none)
+template <int Nx, int Nu, int Ny, int Nd, int P, int M, typename Scalar = double, int Pc = 0>
 class CondensedMpc {
   static_assert(Pc >= 0 && Pc <= P, "MPC: the constraint horizon Pc must be in [0, P]");
 
@@ -45,7 +65,9 @@ class CondensedMpc {
   using Problem = QpProblem<num_variables, num_constraints, Scalar>;
   using Solver = ActiveSetSolver<num_variables, num_constraints, Scalar>;
   using Result = MpcResult<Nu, Ny, P, M, Scalar>;
-  using Tuning = MpcTuning<Nu, Ny, Scalar>;
+  /// The tuning: MpcTuning, or SoftLimitedMpcTuning (with the soft output limits) when Pc > 0.
+  using Tuning = std::conditional_t<(Pc > 0), SoftLimitedMpcTuning<Nu, Ny, Scalar>,
+                                    MpcTuning<Nu, Ny, Scalar>>;
   using Model = DiscreteStateSpace<Nx, Nu, Ny, Scalar>;
   using StateVector = Vector<Nx, Scalar>;
   using InputVector = Vector<Nu, Scalar>;
@@ -59,38 +81,25 @@ class CondensedMpc {
   using HessianMatrix = Matrix<num_moves, num_moves, Scalar>;
   using ValidityPolicy = ModelValidityPolicy<Nx, Nu, Scalar>;
 
-  /// Forgets the QP warm start (the next step starts from an empty working set).
-  void reset_warm_start() noexcept { solver_.reset(); }
-
-  /// True after a successful `configure`.
-  [[nodiscard]] bool is_configured() const noexcept { return configured_; }
-  /// The result of the last step.
-  [[nodiscard]] const Result& result() const noexcept { return result_; }
-  /// The tuning in use (Q and R symmetrized).
-  [[nodiscard]] const Tuning& tuning() const noexcept { return tuning_; }
-  /// Ψ, Γ, Θ, Ξ of the current model.
-  [[nodiscard]] const PredictionType& prediction() const noexcept { return prediction_; }
-  /// \f$H = \Theta^T \bar Q \Theta + \bar R\f$ (Nu·M × Nu·M) of the current model.
-  [[nodiscard]] auto hessian() const noexcept {
-    return problem_.H.template topLeftCorner<num_moves, num_moves>();
-  }
-  /// The QP as last posed (H, g, A and bounds; layout documented on this class).
-  [[nodiscard]] const Problem& qp_problem() const noexcept { return problem_; }
-  /// The bundled QP solver (settings, last result, working set).
-  [[nodiscard]] const Solver& qp_solver() const noexcept { return solver_; }
-
- protected:
+  /// Default QP settings; not configured (step returns the safe input with NotConfigured).
   CondensedMpc() noexcept = default;
+  /// @param settings iteration limit and tolerances of the bundled QP solver
   explicit CondensedMpc(const QpSettings<Scalar>& settings) noexcept : solver_(settings) {}
 
-  [[nodiscard]] MpcStatus configure_model(const Model& model, const DisturbanceMatrix& E,
-                                          const Tuning& tuning) noexcept {
+  /// Validates the tuning, builds the prediction matrices and H for @p model, and factorizes H.
+  /// @param model  discrete model of eq. 4–5 (dt is not used); its C and D stay fixed (eq. 9)
+  /// @param E      disturbance input matrix (Nx×Nd; E = B models input disturbances)
+  /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
+  ///               and, when Pc > 0, the soft output limits
+  /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
+  [[nodiscard]] MpcStatus configure(const Model& model, const DisturbanceMatrix& E,
+                                    const Tuning& tuning) noexcept {
     configured_ = false;
-    if (!weights_are_valid(tuning)) return MpcStatus::InvalidWeights;
-    if (!tuning.input_limits.is_valid() || !tuning.output_limits.is_valid()) {
-      return MpcStatus::InvalidLimits;
+    if (!detail::weights_are_valid(tuning)) return MpcStatus::InvalidWeights;
+    if (!tuning.input_limits.is_valid()) return MpcStatus::InvalidLimits;
+    if constexpr (Pc > 0) {
+      if (!tuning.output_limits.is_valid()) return MpcStatus::InvalidLimits;
     }
-    if (Pc == 0 && tuning.output_limits.is_active()) return MpcStatus::InvalidLimits;
     tuning_ = tuning;
     tuning_.Q = Scalar(0.5) * (tuning.Q + tuning.Q.transpose());
     tuning_.R = Scalar(0.5) * (tuning.R + tuning.R.transpose());
@@ -106,35 +115,53 @@ class CondensedMpc {
     set_constant_problem_parts();
     const MpcStatus built = rebuild(model.A, model.B);
     if (built != MpcStatus::Success) return built;
-    if (solver_.set_hessian(problem_.H) != QpStatus::Solved) return MpcStatus::InvalidWeights;
+    if (solver_.set_hessian(problem_.H) != QpStatus::Success) return MpcStatus::InvalidWeights;
     solver_.reset();
     last_u_ = tuning_.input_limits.safe_input(InputVector::Zero());
     configured_ = true;
     return MpcStatus::Success;
   }
 
-  /// One step with the stored model and the Hessian factorized at setup (eq. 7 / 15).
-  [[nodiscard]] const Result& step_nominal(const StateVector& x, const DisturbanceVector& d,
-                                           const OutputSequence& y_ref,
-                                           const InputVector& u_prev) noexcept {
-    return checked_step(x, d, y_ref, u_prev, /*refactorize=*/false);
+  /// One step with the stored model and the Hessian factorized at setup (eq. 7 / 15), from the
+  /// controller's last input.
+  /// @param x estimated state \f$\hat x_k\f$ (Nx), @param d estimated disturbance (Nd)
+  /// @param y_ref reference preview \f$Y_d\f$ over the output window (P·Ny, stacked per step;
+  ///        see @ref constant_reference)
+  /// @return the result held by the controller (valid until the next step); on failure the
+  ///         safe input of @ref MpcResult with the status, never NaN
+  [[nodiscard]] const Result& step(const StateVector& x, const DisturbanceVector& d,
+                                   const OutputSequence& y_ref) noexcept {
+    return step(x, d, y_ref, last_u_);
+  }
+  /// As above from the input @p u_applied that was really applied at k−1 (Nu).
+  [[nodiscard]] const Result& step(const StateVector& x, const DisturbanceVector& d,
+                                   const OutputSequence& y_ref,
+                                   const InputVector& u_applied) noexcept {
+    return checked_step(x, d, y_ref, u_applied, /*refactorize=*/false);
   }
 
-  /// One step of the adaptive MPC (eq. 8–10): check (A, B) against the validity policy; an
-  /// accepted model rebuilds the prediction and H and solves with a fresh factorization, a
-  /// rejected one is not used — the step predicts with the last accepted model and its
-  /// factorization. Warm-started from the previous working set either way.
-  [[nodiscard]] const Result& step_adapted(const StateMatrix& A, const InputMatrix& B,
-                                           const StateVector& x, const DisturbanceVector& d,
-                                           const OutputSequence& y_ref,
-                                           const InputVector& u_prev) noexcept {
-    if (!configured_) return fail(MpcStatus::NotConfigured, x, d, u_prev);
+  /// One step of the adaptive MPC (eq. 8–10) with the model (A, B) of this sample, from the
+  /// controller's last input: (A, B) is checked against the validity policy; an accepted model
+  /// rebuilds the prediction and H and solves with a fresh factorization, a rejected one is not
+  /// used — the step predicts with the last accepted model and its factorization and reports
+  /// the rejection in `MpcResult::model_check`. Warm-started from the previous working set
+  /// either way. A non-finite or overflowing model gives InvalidModel with the safe input.
+  [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
+                                   const DisturbanceVector& d,
+                                   const OutputSequence& y_ref) noexcept {
+    return step(A, B, x, d, y_ref, last_u_);
+  }
+  /// As above from the input @p u_applied that was really applied at k−1 (Nu).
+  [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
+                                   const DisturbanceVector& d, const OutputSequence& y_ref,
+                                   const InputVector& u_applied) noexcept {
+    if (!configured_) return fail(MpcStatus::NotConfigured, x, d, u_applied);
     const ModelCheck check = validity_.check(A, B, nominal_A_, nominal_B_, radius_bound_);
     result_.model_check = check;
-    if (check == ModelCheck::NonFinite) return fail(MpcStatus::InvalidModel, x, d, u_prev);
+    if (check == ModelCheck::NonFinite) return fail(MpcStatus::InvalidModel, x, d, u_applied);
     if (check != ModelCheck::Accepted) {
       ++rejected_models_;
-      return checked_step(x, d, y_ref, u_prev, /*refactorize=*/false);
+      return checked_step(x, d, y_ref, u_applied, /*refactorize=*/false);
     }
     if (rebuild(A, B) != MpcStatus::Success) {
       // An overflowing prediction (finite A, B; possible with the policy disabled): restore the
@@ -142,12 +169,40 @@ class CondensedMpc {
       static_cast<void>(rebuild(accepted_A_, accepted_B_));
       static_cast<void>(solver_.set_hessian(problem_.H));
       result_.model_check = ModelCheck::NonFinite;
-      return fail(MpcStatus::InvalidModel, x, d, u_prev);
+      return fail(MpcStatus::InvalidModel, x, d, u_applied);
     }
     accepted_A_ = A;
     accepted_B_ = B;
-    return checked_step(x, d, y_ref, u_prev, /*refactorize=*/true);
+    return checked_step(x, d, y_ref, u_applied, /*refactorize=*/true);
   }
+
+  /// The reference preview that holds @p y over the whole output window (P·Ny).
+  [[nodiscard]] static OutputSequence constant_reference(const OutputVector& y) noexcept {
+    return ampc::constant_reference<P>(y);
+  }
+
+  /// Forgets the QP warm start (the next step starts from an empty working set).
+  void reset_warm_start() noexcept { solver_.reset(); }
+
+  /// True after a successful `configure`.
+  [[nodiscard]] bool is_configured() const noexcept { return configured_; }
+  /// The result of the last step.
+  [[nodiscard]] const Result& result() const noexcept { return result_; }
+  /// The input \f$u_{k-1}\f$ the next step without `u_applied` starts from: the last step's u
+  /// (the limits' safe input after `configure`).
+  [[nodiscard]] const InputVector& last_input() const noexcept { return last_u_; }
+  /// The tuning in use (Q and R symmetrized).
+  [[nodiscard]] const Tuning& tuning() const noexcept { return tuning_; }
+  /// Ψ, Γ, Θ, Ξ of the current model.
+  [[nodiscard]] const PredictionType& prediction() const noexcept { return prediction_; }
+  /// \f$H = \Theta^T \bar Q \Theta + \bar R\f$ (Nu·M × Nu·M) of the current model.
+  [[nodiscard]] auto hessian() const noexcept {
+    return problem_.H.template topLeftCorner<num_moves, num_moves>();
+  }
+  /// The QP as last posed (H, g, A and bounds; layout documented on this class).
+  [[nodiscard]] const Problem& qp_problem() const noexcept { return problem_; }
+  /// The bundled QP solver (settings, last result, working set).
+  [[nodiscard]] const Solver& qp_solver() const noexcept { return solver_; }
 
   /// Replaces the validity policy of the adaptive steps (before `configure`, which computes
   /// the effective stability bound from the nominal model).
@@ -223,7 +278,7 @@ class CondensedMpc {
                                            bool refactorize) noexcept {
     if (!configured_) return fail(MpcStatus::NotConfigured, x, d, u_prev);
     if (!(x.allFinite() && d.allFinite() && y_ref.allFinite() && u_prev.allFinite())) {
-      return fail(MpcStatus::InvalidInput, x, d, u_prev);
+      return fail(MpcStatus::NonFiniteInput, x, d, u_prev);
     }
     // Gradient Θᵀ Q̄ (Y_free − Y_d) = Fᵀ [x; Y_d; u_{k-1}; d] (eq. 7 / 15); Y_free is kept and
     // becomes the predicted output once Θ ΔU is added.
@@ -250,7 +305,7 @@ class CondensedMpc {
     const auto& qp = refactorize ? solver_.solve(problem_) : solver_.resolve(problem_);
     result_.qp_status = qp.status;
     result_.iterations = qp.iterations;
-    if (qp.status != QpStatus::Solved || !qp.x.allFinite()) {
+    if (qp.status != QpStatus::Success || !qp.x.allFinite()) {
       solver_.reset();
       return fail(MpcStatus::SolverFailed, x, d, u_prev);
     }
@@ -283,7 +338,7 @@ class CondensedMpc {
     for (int i = 0; i < Nu; ++i) base(i) = std::isfinite(u_prev(i)) ? u_prev(i) : last_u_(i);
     result_.status = status;
     if (status != MpcStatus::SolverFailed) {
-      result_.qp_status = QpStatus::InvalidInput;
+      result_.qp_status = QpStatus::NotConfigured;
       result_.iterations = 0;
     }
     result_.u = tuning_.input_limits.safe_input(base);
@@ -323,4 +378,4 @@ class CondensedMpc {
   bool configured_ = false;
 };
 
-}  // namespace ampc::detail
+}  // namespace ampc
