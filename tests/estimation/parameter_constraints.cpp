@@ -253,6 +253,8 @@ TEST_CASE("jury_triangle with EstimateProjection: a projected θ̂ gives a stabl
   block << A(0, 0), A(0, 2), A(2, 0), A(2, 2);
   CHECK(block_radius(block) <= 1.0 + 1e-9);
   CHECK(zt(0) != 0.0);
-  CHECK(zt.segment<3>(1).isZero(0));  // uncorrelated states stay
-  CHECK(zt(5) == 0.0);
+  // Uncorrelated states stay, to the round-off of the projection's rotations (the move is of
+  // order 1: 1.5e-16 measured in x₂ after a 1e-16 change of the model's ZOH round-off).
+  CHECK(zt.segment<3>(1).cwiseAbs().maxCoeff() <= 1e-14);
+  CHECK(std::abs(zt(5)) <= 1e-14);
 }
