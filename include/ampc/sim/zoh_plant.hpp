@@ -1,13 +1,15 @@
 #pragma once
 /// @file
 /// A continuous plant \f$\dot x = f(x, u, t)\f$ sampled with zero-order-hold inputs, integrated
-/// by Boost.Odeint's Dormand–Prince 5(4) stepper under an adaptive step-size control.
+/// by Boost.Odeint's Dormand–Prince 5(4) stepper under Odeint's adaptive step-size control.
 
 #include <ampc/core/types.hpp>
 #include <ampc/sim/sim_status.hpp>
 
 #include <boost/numeric/odeint/algebra/default_operations.hpp>
 #include <boost/numeric/odeint/algebra/range_algebra.hpp>
+#include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
+#include <boost/numeric/odeint/stepper/controlled_step_result.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 #include <boost/numeric/odeint/util/resizer.hpp>
 
@@ -36,11 +38,25 @@ concept OdeRightHandSide = requires(const F& f, const Vector<Nx, Scalar>& x,
   requires std::decay_t<decltype(f(x, u, t))>::RowsAtCompileTime == Nx;
 };
 
-/// Step-size control of `ZohPlant`. A step is accepted when
-/// \f$\max_i |e_i| / (\mathrm{abs} + \mathrm{rel}\cdot\max(|x_i|, |x^+_i|)) \le 1\f$, where e is
-/// the embedded 4th-order error estimate of the Dormand–Prince pair; the next step is the
-/// classic \f$h \cdot \min(5, \max(0.2, 0.9\,\mathrm{err}^{-1/5}))\f$ (Hairer, Nørsett & Wanner,
-/// *Solving ODEs I*, II.4).
+/// Step-size control of `ZohPlant`: Boost.Odeint's `controlled_runge_kutta` around
+/// `runge_kutta_dopri5`, built as `make_controlled(abs, rel, max_step, stepper)` builds it
+/// (`default_error_checker` with \f$a_x = a_{\dot x} = 1\f$, `default_step_adjuster`).
+///
+/// - **Error**: \f$\mathrm{err} = \max_i |e_i| / (\mathrm{abs} + \mathrm{rel}\,(|x_i| +
+///   h\,|\dot x_i|))\f$, where e is the difference of the 5th- and embedded 4th-order
+///   solutions and x, \f$\dot x\f$ are taken at the start of the step of size h. The step
+///   is accepted when err ≤ 1.
+/// - **Rejected**: \f$h \leftarrow h \cdot \max(0.2,\ 0.9\,\mathrm{err}^{-1/3})\f$ (the
+///   exponent is −1/(error order − 1) with error order 4).
+/// - **Accepted**: if err < 0.5, \f$h \leftarrow h \cdot 0.9\,\max(\mathrm{err},
+///   5^{-5})^{-1/5}\f$ (at most 4.5×); for 0.5 ≤ err ≤ 1 the step is kept. Never above
+///   max_step.
+///
+/// `ZohPlant` adds: the last step of an interval is shortened to end on it, and after it the
+/// next interval starts from the larger of the unshortened step and Odeint's proposal; a step
+/// whose result or derivative is not finite is rejected with \f$h \leftarrow 0.2\,h\f$
+/// (Odeint would accept a NaN error); a rejected step below
+/// \f$16\,\varepsilon \max(1, |t|)\f$ ends the interval with a failure.
 template <typename Scalar = double>
 struct IntegratorOptions {
   /// Absolute tolerance per state component (defaults: 1e-9 in double, 1e-5 in float).
@@ -62,25 +78,11 @@ struct IntegrationStatistics {
   std::uint64_t rhs_evaluations = 0;  ///< calls of the right-hand side
 };
 
-namespace detail {
-
-/// Holds an odeint stepper, whose members are only scratch buffers: a copy starts with fresh
-/// (unused) buffers instead of copying indeterminate ones.
-template <typename Stepper>
-struct ScratchStepper {
-  Stepper stepper;
-  ScratchStepper() = default;
-  ScratchStepper(const ScratchStepper&) noexcept {}
-  ScratchStepper& operator=(const ScratchStepper&) noexcept { return *this; }
-};
-
-}  // namespace detail
-
 /// A sampled plant: the input is held constant (zero-order hold) while the continuous dynamics
 /// \f$\dot x = f(x, u, t)\f$ are integrated over the interval with Boost.Odeint's
-/// `runge_kutta_dopri5` (5th order, embedded 4th-order error, first-same-as-last) under the
-/// step-size control documented in `IntegratorOptions`. Each interval is integrated exactly
-/// to its end, so the input switches exactly at the sample instants.
+/// `runge_kutta_dopri5` (5th order, embedded 4th-order error, first-same-as-last) under its
+/// `controlled_runge_kutta` step-size control, as documented in `IntegratorOptions`. Each interval
+/// is integrated exactly to its end, so the input switches exactly at the sample instants.
 ///
 /// `advance` is `noexcept`, allocation-free (fixed-size Eigen storage) and bounded; on failure
 /// the state and time stay at the last accepted step, which is finite.
@@ -150,31 +152,37 @@ class ZohPlant {
     ++statistics_.rhs_evaluations;
     if (!dxdt.allFinite()) return SimStatus::NonFiniteState;
 
+    // Built per interval from the options: it holds no state between intervals (the step
+    // proposal is step_), so copies of the plant share nothing.
+    const Scalar max_dt = std::isinf(options_.max_step) ? Scalar(0) : options_.max_step;  // 0: none
+    Controller controller(ErrorChecker(options_.absolute_tolerance, options_.relative_tolerance),
+                          StepAdjuster(max_dt));
     StateVector x_next;
     StateVector dxdt_next;
-    StateVector error;
-    Scalar h = std::min(step_, options_.max_step);
+    Scalar h = step_;  // ≤ max_step, so Odeint never rejects a step unevaluated for its size
     for (int attempt = 0; t_ < t_end; ++attempt) {
       if (attempt >= options_.max_attempts_per_advance) return SimStatus::StepLimit;
       const Scalar remaining = t_end - t_;
       const bool last = h >= remaining;
-      const Scalar h_try = last ? remaining : h;
-      stepper_.stepper.do_step(system, x_, dxdt, t_, x_next, dxdt_next, h_try, error);
+      const Scalar h_tried = last ? remaining : h;
+      // The in/out form leaves x_ and dxdt untouched, so a bad step cannot corrupt them.
+      Scalar t = t_;
+      Scalar h_next = h_tried;
+      const bool passed = controller.try_step(system, x_, dxdt, t, x_next, dxdt_next, h_next) ==
+                          boost::numeric::odeint::success;
       statistics_.rhs_evaluations += 6;
-      const bool finite = x_next.allFinite() && dxdt_next.allFinite() && error.allFinite();
-      const Scalar err = finite ? error_norm(error, x_, x_next) : infinity<Scalar>;
-      if (err <= Scalar(1)) {
+      // Odeint rejects when err > 1, which a NaN error is not: only a finite step may pass.
+      const bool finite = x_next.allFinite() && dxdt_next.allFinite();
+      if (passed && finite) {
         ++statistics_.accepted_steps;
-        t_ = last ? t_end : t_ + h_try;
+        t_ = last ? t_end : t;
         x_ = x_next;
         dxdt = dxdt_next;
-        const Scalar grown = h_try * growth_factor(err);
         // A step shortened to hit the interval end says little about the next interval's.
-        h = std::min(last ? std::max(h, grown) : grown, options_.max_step);
+        h = last ? std::max(h, h_next) : h_next;
       } else {
         ++statistics_.rejected_steps;
-        h = h_try *
-            (finite ? std::max(Scalar(0.2), safety * std::pow(err, -exponent)) : Scalar(0.1));
+        h = finite ? h_next : Scalar(0.2) * h_tried;
         const Scalar smallest =
             Scalar(16) * std::numeric_limits<Scalar>::epsilon() * std::max(Scalar(1), std::abs(t_));
         if (h < smallest) return finite ? SimStatus::StepSizeUnderflow : SimStatus::NonFiniteState;
@@ -203,25 +211,12 @@ class ZohPlant {
   using Stepper = boost::numeric::odeint::runge_kutta_dopri5<
       StateVector, Scalar, StateVector, Scalar, boost::numeric::odeint::range_algebra,
       boost::numeric::odeint::default_operations, boost::numeric::odeint::never_resizer>;
-
-  static constexpr Scalar safety = Scalar(0.9);
-  static constexpr Scalar exponent = Scalar(0.2);  // 1 / (order of the error estimate + 1)
+  using Controller = boost::numeric::odeint::controlled_runge_kutta<Stepper>;
+  using ErrorChecker = typename Controller::error_checker_type;
+  using StepAdjuster = typename Controller::step_adjuster_type;
 
   [[nodiscard]] static bool positive_finite(Scalar v) noexcept {
     return std::isfinite(v) && v > Scalar(0);
-  }
-
-  [[nodiscard]] Scalar error_norm(const StateVector& error, const StateVector& x,
-                                  const StateVector& x_next) const noexcept {
-    const auto scale =
-        (x.cwiseAbs().cwiseMax(x_next.cwiseAbs()) * options_.relative_tolerance).array() +
-        options_.absolute_tolerance;
-    return (error.cwiseAbs().array() / scale).maxCoeff();
-  }
-
-  [[nodiscard]] static Scalar growth_factor(Scalar err) noexcept {
-    if (err <= Scalar(0)) return Scalar(5);
-    return std::clamp(safety * std::pow(err, -exponent), Scalar(0.2), Scalar(5));
   }
 
   Rhs rhs_;
@@ -232,7 +227,6 @@ class ZohPlant {
   Scalar t_ = Scalar(0);
   Scalar step_ = Scalar(1e-4);
   IntegrationStatistics statistics_{};
-  detail::ScratchStepper<Stepper> stepper_{};
 };
 
 }  // namespace ampc::sim
