@@ -32,6 +32,25 @@ struct Cosine {
   }
 };
 
+// A decaying rotation ẋ = [−a −w; w −a] x: x(t) = e^(−a t) R(w t) x(0), and ‖e^(A t)‖₂ ≤ 1,
+// so local errors are not amplified.
+struct DecayingRotation {
+  double a = 0.3;
+  double w = 2.0;
+  ampc::Vector<2> operator()(const ampc::Vector<2>& x, const ampc::Vector<1>& /*u*/,
+                             double /*t*/) const noexcept {
+    return {-a * x(0) - w * x(1), w * x(0) - a * x(1)};
+  }
+};
+
+// ẋ = −x: smooth, so a 10 ms interval needs one step once the step size has grown.
+struct Decay {
+  ampc::Vector<1> operator()(const ampc::Vector<1>& x, const ampc::Vector<1>& /*u*/,
+                             double /*t*/) const noexcept {
+    return -x;
+  }
+};
+
 template <typename Rhs>
 using Plant2 = ampc::sim::ZohPlant<2, 1, Rhs>;
 
@@ -112,6 +131,57 @@ TEST_CASE("ZohPlant: the time argument runs continuously across intervals") {
         doctest::Approx(std::sin(4.45) - std::sin(4.2) + 0.5).epsilon(1e-10));
 }
 
+TEST_CASE("ZohPlant: a linear ODE matches its matrix exponential to the integration tolerance") {
+  // Each accepted step's estimated error is within tol · (1 + |x| + h|ẋ|) < 3 tol per component
+  // (|x| ≤ 1, h|ẋ| ≤ 2.1 · 0.25 here) and the flow does not amplify it: at most √2 · 3 tol per
+  // accepted step. Measured: 0.75 tol (1e-6, 45 steps) and 1.6 tol (1e-9, 161 steps).
+  for (const double tolerance : {1e-6, 1e-9}) {
+    CAPTURE(tolerance);
+    ampc::sim::IntegratorOptions<> options;
+    options.absolute_tolerance = options.relative_tolerance = tolerance;
+    options.max_step = 0.25;
+    const DecayingRotation rhs;
+    const ampc::Vector<2> x0(0.6, -0.8);
+    Plant2<DecayingRotation> plant(rhs, x0, 0.0, options);
+    double worst = 0;
+    for (int k = 1; k <= 40; ++k) {
+      REQUIRE(plant.advance(ampc::Vector<1>::Zero(), 0.125) == ampc::sim::SimStatus::Success);
+      const double t = 0.125 * k;
+      const ampc::Vector<2> exact =
+          std::exp(-rhs.a * t) *
+          ampc::Vector<2>(std::cos(rhs.w * t) * x0(0) - std::sin(rhs.w * t) * x0(1),
+                          std::sin(rhs.w * t) * x0(0) + std::cos(rhs.w * t) * x0(1));
+      worst = std::max(worst, (plant.state() - exact).norm());
+    }
+    const double steps = static_cast<double>(plant.statistics().accepted_steps);
+    CHECK(worst <= std::sqrt(2.0) * 3 * tolerance * steps);
+    CHECK(worst <= 10 * tolerance);
+  }
+}
+
+TEST_CASE("ZohPlant: intervals end exactly, steps respect max_step, the step size carries over") {
+  ampc::sim::IntegratorOptions<> options;
+  options.max_step = 0.01;
+  Plant2<Oscillator<double>> plant(Oscillator<double>{}, ampc::Vector<2>(1, 0), 0.3, options);
+  REQUIRE(plant.advance(ampc::Vector<1>::Zero(), 0.5) == ampc::sim::SimStatus::Success);
+  CHECK(plant.time() == 0.3 + 0.5);
+  CHECK(plant.statistics().accepted_steps >= 50);
+
+  // Each 10 ms interval after the first takes one step: the grown step is carried over.
+  ampc::sim::ZohPlant<1, 1, Decay> decay(Decay{}, ampc::Vector<1>(1.0));
+  REQUIRE(decay.advance(ampc::Vector<1>::Zero(), 0.01) == ampc::sim::SimStatus::Success);
+  const auto first = decay.statistics().accepted_steps;
+  CHECK(first > 1);
+  for (int k = 0; k < 100; ++k) {
+    const double start = decay.time();
+    REQUIRE(decay.advance(ampc::Vector<1>::Zero(), 0.01) == ampc::sim::SimStatus::Success);
+    CHECK(decay.time() == start + 0.01);
+  }
+  CHECK(decay.statistics().accepted_steps == first + 100);
+  CHECK(decay.statistics().rejected_steps == 0);
+  CHECK(decay.state()(0) == doctest::Approx(std::exp(-1.01)).epsilon(1e-8));
+}
+
 TEST_CASE("ZohPlant: work counters follow the Dormand-Prince stage count") {
   Plant2<Oscillator<double>> plant(Oscillator<double>{}, ampc::Vector<2>(1, 0));
   REQUIRE(plant.advance(ampc::Vector<1>::Zero(), 1.0) == ampc::sim::SimStatus::Success);
@@ -168,8 +238,9 @@ TEST_CASE("ZohPlant: bad input, bad options and failing right-hand sides give st
     return ampc::Vector<1>(x(0) * x(0));
   };
   ampc::sim::ZohPlant<1, 1, decltype(blow_up)> exploding(blow_up, ampc::Vector<1>(1.0));
+  // The relative tolerance shrinks the step with 1 − t until it underflows, x ≈ 1e13 still finite.
   const SimStatus status = exploding.advance(ampc::Vector<1>::Zero(), 2.0);
-  CHECK(status != SimStatus::Success);
+  CHECK(status == SimStatus::StepSizeUnderflow);
   CHECK(exploding.state().allFinite());
   CHECK(exploding.time() < 1.0);
   CHECK(std::string(ampc::sim::to_string(status)) != "Unknown");
