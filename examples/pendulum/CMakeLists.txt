@@ -11,9 +11,33 @@ target_link_libraries(pendulum_example INTERFACE ampc::sim)
 add_library(pendulum_controllers STATIC controllers.cpp prediction_model.cpp)
 target_link_libraries(pendulum_controllers PUBLIC pendulum_example PRIVATE ampc_warnings)
 
+# The programs' command lines use CLI11 (why: cli.hpp), only here: the library and the headers
+# above do not depend on it.
+find_package(CLI11 CONFIG QUIET)
+if(NOT TARGET CLI11::CLI11)
+  find_path(AMPC_CLI11_INCLUDE_DIR CLI/CLI.hpp DOC "CLI11's include directory")
+  if(NOT AMPC_CLI11_INCLUDE_DIR)
+    message(FATAL_ERROR
+      "ampc: dependency 'CLI11' (the example programs' command lines) was not found.\n"
+      "On Debian/Ubuntu install it with:\n"
+      "  sudo apt-get install -y libcli11-dev\n"
+      "(or configure with -DAMPC_BUILD_EXAMPLES=OFF)")
+  endif()
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${AMPC_CLI11_INCLUDE_DIR})
+endif()
+
+# What the programs share, compiled once: the command-line conventions (cli.hpp) and the output
+# directory, CSV files and progress bar (io.hpp).
+add_library(pendulum_programs STATIC cli.cpp io.cpp)
+target_link_libraries(pendulum_programs PUBLIC CLI11::CLI11 PRIVATE ampc_warnings)
+target_compile_features(pendulum_programs PUBLIC cxx_std_20)
+target_include_directories(pendulum_programs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(pendulum_programs PRIVATE AMPC_VERSION="${PROJECT_VERSION}")
+
 # The demo: three scenarios × three controllers, one comparison table, one CSV per run.
 add_executable(pendulum_demo pendulum_demo.cpp)
-target_link_libraries(pendulum_demo PRIVATE pendulum_controllers ampc_warnings)
+target_link_libraries(pendulum_demo PRIVATE pendulum_controllers pendulum_programs ampc_warnings)
 add_dependencies(ampc_demo pendulum_demo)
 add_test(NAME pendulum_demo
          COMMAND pendulum_demo --scenario all --controller all
@@ -37,7 +61,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/fuzzy_study.cmake OPTIONAL)
 # set disjoint from the evaluation scenarios, worst-case score against mpc. The ctest (in the test
 # preset, ≈ 20 s) fails when EstimatorTuning's defaults are not the program's choice.
 add_executable(pendulum_tuning pendulum_tuning.cpp)
-target_link_libraries(pendulum_tuning PRIVATE pendulum_controllers ampc_warnings Threads::Threads)
+target_link_libraries(pendulum_tuning PRIVATE pendulum_controllers pendulum_programs ampc_warnings
+                                              Threads::Threads)
 add_dependencies(ampc_demo pendulum_tuning)
 add_test(NAME pendulum_tuning COMMAND pendulum_tuning --check)
 set_tests_properties(pendulum_tuning PROPERTIES TIMEOUT 600)

@@ -2,7 +2,7 @@
 # mismatch): pendulum_fuzzy.
 # Included from examples/pendulum/CMakeLists.txt.
 add_executable(pendulum_fuzzy pendulum_fuzzy.cpp)
-target_link_libraries(pendulum_fuzzy PRIVATE pendulum_controllers ampc_warnings)
+target_link_libraries(pendulum_fuzzy PRIVATE pendulum_controllers pendulum_programs ampc_warnings)
 add_dependencies(ampc_demo pendulum_fuzzy)
 
 # A short study (all three studies, m = 2, 1 s per run) must run through and write its CSV

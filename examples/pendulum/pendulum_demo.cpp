@@ -6,51 +6,18 @@
 // table and writes one CSV per run, <scenario>_<controller>.csv;
 // examples/pendulum/plot_results.py turns them into figures like the paper's 5, 8 and 10. See
 // docs/pendulum.md.
+#include <pendulum/cli.hpp>
 #include <pendulum/controllers.hpp>
+#include <pendulum/io.hpp>
 
 #include <chrono>
-#include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace {
-
-/// Largest relative rod-length error of the plant that --rod-length-error accepts.
-constexpr double max_rod_length_error = 0.3;
-
-// The controller names for the usage text, from pendulum::all_controllers: "mpc|adaptive|…".
-std::string controller_names() {
-  std::string names;
-  for (const pendulum::ControllerKind c : pendulum::all_controllers) {
-    names += pendulum::to_string(c);
-    names += '|';
-  }
-  return names + "all";
-}
-
-void print_usage(std::FILE* stream) {
-  std::fprintf(stream,
-               "usage: pendulum_demo [--scenario pulse|circle|added-mass|all]\n"
-               "                     [--controller %s] [--duration S]\n"
-               "                     [--pulse-amplitude N] [--added-mass KG] [--friction on|off]\n"
-               "                     [--rod-length-error F] [--seed N] [--out DIR]\n"
-               "  --scenario          experiment (default all)\n"
-               "  --controller        outer-loop controller (default all)\n"
-               "  --duration          simulated seconds per run, > 0 (default 10)\n"
-               "  --pulse-amplitude   p1 of eq. 19 in N, |p1| <= 100 (default 5)\n"
-               "  --added-mass        m_a of Fig. 7 in kg, 0 < m_a <= 10 (default 1)\n"
-               "  --friction          belt friction in the plant (default on)\n"
-               "  --rod-length-error  plant rod length L_r = (1 + F) x the model's,\n"
-               "                      |F| <= %g (default 0; the controllers keep the model's)\n"
-               "  --seed              encoder-noise seed (default 1)\n"
-               "  --out               directory for the CSV files (default pendulum_results)\n",
-               controller_names().c_str(), max_rod_length_error);
-}
 
 struct Options {
   std::vector<pendulum::Scenario> scenarios{pendulum::all_scenarios.begin(),
@@ -64,145 +31,83 @@ struct Options {
   std::string out = "pendulum_results";
 };
 
-std::optional<double> parse_number(std::string_view text) {
-  const std::string copy(text);
-  char* end = nullptr;
-  const double value = std::strtod(copy.c_str(), &end);
-  if (copy.empty() || end != copy.c_str() + copy.size() || !std::isfinite(value)) {
-    return std::nullopt;
-  }
-  return value;
+void add_options(CLI::App& app, Options& options) {
+  using pendulum::cli::Range;
+  pendulum::cli::add_choice_or_all(app, "--scenario", options.scenarios, pendulum::all_scenarios,
+                                   "experiment");
+  pendulum::cli::add_choice_or_all(app, "--controller", options.controllers,
+                                   pendulum::all_controllers, "outer-loop controller");
+  pendulum::cli::add_number(app, "--duration", options.settings.duration,
+                            Range{.low = 0, .high = 3600, .low_open = true}, "S",
+                            "simulated seconds per run");
+  // 20× the paper's pulse; beyond, the model's range ends.
+  pendulum::cli::add_number(app, "--pulse-amplitude", options.settings.pulse_amplitude,
+                            Range{.low = -100, .high = 100}, "N", "p1 of eq. 19 in N");
+  // 0: the mass matrix is singular (run the circle instead).
+  pendulum::cli::add_number(app, "--added-mass", options.settings.added_mass,
+                            Range{.low = 0, .high = 10, .low_open = true}, "KG",
+                            "m_a of Fig. 7 in kg");
+  app.add_option_function<std::string>(
+         "--friction", [&options](const std::string& v) { options.friction = v == "on"; },
+         "belt friction in the plant")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->default_str("on");
+  pendulum::cli::add_number(app, "--rod-length-error", options.rod_length_error,
+                            Range{.low = -0.3, .high = 0.3}, "F",
+                            "plant rod length L_r = (1 + F) x the model's (the controllers keep "
+                            "the model's)");
+  pendulum::cli::add_number(app, "--seed", options.seed,
+                            Range{.low = 0, .high = 1.8e19, .high_open = true, .whole = true}, "N",
+                            "encoder-noise seed");
+  app.add_option("--out", options.out, "directory for the CSV files (created if missing)")
+      ->type_name("DIR")
+      ->check(pendulum::cli::non_empty())
+      ->capture_default_str();
 }
 
-// Parses the command line; nullopt (after printing why) on any error.
-std::optional<Options> parse(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view flag = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "pendulum_demo: %s needs a value\n", argv[i]);
-      return std::nullopt;
-    }
-    const std::string_view value = argv[++i];
-    bool ok = true;
-    if (flag == "--scenario") {
-      if (value == "all") {
-        options.scenarios.assign(pendulum::all_scenarios.begin(), pendulum::all_scenarios.end());
-      } else if (const auto s = pendulum::parse_scenario(value)) {
-        options.scenarios = {*s};
-      } else {
-        ok = false;
-      }
-    } else if (flag == "--controller") {
-      if (value == "all") {
-        options.controllers.assign(pendulum::all_controllers.begin(),
-                                   pendulum::all_controllers.end());
-      } else if (const auto c = pendulum::parse_controller(value)) {
-        options.controllers = {*c};
-      } else {
-        ok = false;
-      }
-    } else if (flag == "--duration") {
-      const auto v = parse_number(value);
-      ok = v && *v > 0 && *v <= 3600;
-      if (ok) options.settings.duration = *v;
-    } else if (flag == "--pulse-amplitude") {
-      const auto v = parse_number(value);
-      ok = v && std::abs(*v) <= 100;  // 20× the paper's pulse; beyond, the model's range ends
-      if (ok) options.settings.pulse_amplitude = *v;
-    } else if (flag == "--added-mass") {
-      const auto v = parse_number(value);
-      ok = v && *v > 0 && *v <= 10;  // 0: the mass matrix is singular (run the circle instead)
-      if (ok) options.settings.added_mass = *v;
-    } else if (flag == "--friction") {
-      ok = value == "on" || value == "off";
-      options.friction = value == "on";
-    } else if (flag == "--rod-length-error") {
-      const auto v = parse_number(value);
-      if (!v || std::abs(*v) > max_rod_length_error) {
-        std::fprintf(stderr, "pendulum_demo: --rod-length-error must be in [%g, %g], got %s\n",
-                     -max_rod_length_error, max_rod_length_error, argv[i]);
-        return std::nullopt;
-      }
-      options.rod_length_error = *v;
-    } else if (flag == "--seed") {
-      const auto v = parse_number(value);
-      ok = v && *v >= 0 && *v == std::floor(*v) && *v < 1.8e19;
-      if (ok) options.seed = static_cast<std::uint64_t>(*v);
-    } else if (flag == "--out") {
-      ok = !value.empty();
-      options.out = std::string(value);
-    } else {
-      std::fprintf(stderr, "pendulum_demo: unknown option %s\n", argv[i - 1]);
-      return std::nullopt;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "pendulum_demo: invalid value '%s' for %s\n", argv[i], argv[i - 1]);
-      return std::nullopt;
-    }
-  }
-  return options;
-}
+const std::vector<std::string> csv_columns{
+    "t",       "r_d_x",   "r_d_y",   "r_x",     "r_y",     "r_z",      "x_c",           "y_c",
+    "alpha",   "beta",    "u_x",     "u_y",     "e_r",     "theta_1",  "theta_2",       "theta_3",
+    "theta_4", "theta_5", "theta_6", "d_hat_x", "d_hat_y", "cycle_us", "qp_iterations", "status"};
 
-// Writes one run's time series; false when the file cannot be written.
-bool write_csv(const std::filesystem::path& path, const pendulum::RunResult& result) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr) return false;
-  std::fputs(
-      "t,r_d_x,r_d_y,r_x,r_y,r_z,x_c,y_c,alpha,beta,u_x,u_y,e_r,theta_1,theta_2,theta_3,"
-      "theta_4,theta_5,theta_6,d_hat_x,d_hat_y,cycle_us,qp_iterations,status\n",
-      file);
+// Writes one run's time series.
+void write_csv(const std::filesystem::path& path, const pendulum::RunResult& result) {
+  pendulum::io::CsvWriter csv(path, csv_columns);
   for (const auto& s : result.samples) {
-    std::fprintf(file, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", s.t,
-                 s.reference(0), s.reference(1), s.sphere(0), s.sphere(1), s.sphere(2), s.q(0),
-                 s.q(1), s.q(2), s.q(3), s.u(0), s.u(1), s.tracking_error);
+    csv.fixed(s.t, 3);
+    for (const double v : {s.reference(0), s.reference(1), s.sphere(0), s.sphere(1), s.sphere(2),
+                           s.q(0), s.q(1), s.q(2), s.q(3), s.u(0), s.u(1), s.tracking_error}) {
+      csv.number(v);
+    }
     for (int i = 0; i < 6; ++i) {
       if (s.decision.has_parameters) {
-        std::fprintf(file, ",%.9g", s.decision.parameters(i));
+        csv.number(s.decision.parameters(i));
       } else {
-        std::fputs(",", file);
+        csv.blank();
       }
     }
     for (int i = 0; i < 2; ++i) {
       if (s.decision.has_disturbance) {
-        std::fprintf(file, ",%.9g", s.decision.disturbance(i));
+        csv.number(s.decision.disturbance(i));
       } else {
-        std::fputs(",", file);
+        csv.blank();
       }
     }
-    std::fprintf(file, ",%.2f,%d,%s\n", s.cycle_us, s.decision.qp_iterations, s.decision.status);
+    csv.fixed(s.cycle_us, 2).integer(s.decision.qp_iterations).text(s.decision.status);
+    csv.end_row();
   }
-  const bool ok = std::ferror(file) == 0;
-  return std::fclose(file) == 0 && ok;
+  csv.close();
 }
 
-}  // namespace
+// Runs every scenario with every controller: the table on stdout, the CSVs into options.out.
+int simulate(const Options& options) {
+  const std::filesystem::path out(options.out);
+  pendulum::io::prepare_output_directory(out);
 
-int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
-      print_usage(stdout);
-      return 0;
-    }
-  }
-  const auto options = parse(argc, argv);
-  if (!options) {
-    print_usage(stderr);
-    return 2;
-  }
-  const std::filesystem::path out(options->out);
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  if (error || !std::filesystem::is_directory(out)) {
-    std::fprintf(stderr, "pendulum_demo: cannot create the output directory '%s': %s\n",
-                 options->out.c_str(), error ? error.message().c_str() : "not a directory");
-    return 1;
-  }
-
-  if (options->rod_length_error != 0) {
+  if (options.rod_length_error != 0) {
     const double model_length = pendulum::ControllerSettings{}.model_parameters.rod_length;
     std::printf("plant rod length L_r = %.4f m = (1 %+g) x the model's %.4f m\n",
-                model_length * (1 + options->rod_length_error), options->rod_length_error,
+                model_length * (1 + options.rod_length_error), options.rod_length_error,
                 model_length);
   }
   std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "scenario", "controller",
@@ -212,12 +117,12 @@ int main(int argc, char** argv) {
               "[cm^2]", "[cm]", "[cm]", "[us]", "[us]", "[us]", "[iter]", "[cycles]", "[models]");
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
-  for (const auto scenario : options->scenarios) {
-    for (const auto kind : options->controllers) {
+  for (const auto scenario : options.scenarios) {
+    for (const auto kind : options.controllers) {
       pendulum::RunConfig config;
       config.scenario = scenario;
-      config.settings = options->settings;
-      config.plant.friction.enabled = options->friction;
+      config.settings = options.settings;
+      config.plant.friction.enabled = options.friction;
       // Plant–model mismatch: only the simulated plant's rod is longer or shorter; the
       // controllers build their prediction model from ControllerSettings::model_parameters
       // (the nominal Table 1 rod). The measured sphere position y uses the plant's (true)
@@ -226,9 +131,9 @@ int main(int argc, char** argv) {
       // feedthrough D, C) from a calibration error of the kinematics, which would bias y by
       // F·L_r·sin β (≈ 1 cm on the circle at F = 0.15) and show as a tracking offset that no
       // controller can see. docs/pendulum.md, "Plant–model mismatch".
-      config.plant.rod_length = (1 + options->rod_length_error) *
+      config.plant.rod_length = (1 + options.rod_length_error) *
                                 pendulum::ControllerSettings{}.model_parameters.rod_length;
-      config.seed = options->seed;
+      config.seed = options.seed;
       const pendulum::RunResult result = pendulum::run_closed_loop(config, kind);
       const auto& s = result.summary;
       // "rejected": samples whose adapted model the MPC's validity policy refused (it then
@@ -249,13 +154,23 @@ int main(int argc, char** argv) {
       }
       const auto path = out / (std::string(pendulum::to_string(scenario)) + "_" +
                                pendulum::to_string(kind) + ".csv");
-      if (!write_csv(path, result)) {
-        std::fprintf(stderr, "pendulum_demo: cannot write '%s'\n", path.c_str());
-        return 1;
-      }
+      write_csv(path, result);
     }
   }
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
-  std::printf("\nCSV files in %s; total wall time %.2f s\n", options->out.c_str(), wall.count());
-  return failures == 0 ? 0 : 1;
+  std::printf("\nCSV files in %s; total wall time %.2f s\n", options.out.c_str(), wall.count());
+  return failures == 0 ? pendulum::cli::success : pendulum::cli::failure;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "The paper's 3D pendulum: scenarios x controllers on the nonlinear plant; prints one "
+      "comparison table and writes one CSV per run, <scenario>_<controller>.csv.",
+      "pendulum_demo"};
+  pendulum::cli::configure(app);
+  Options options;
+  add_options(app, options);
+  return pendulum::cli::run(app, argc, argv, [&options] { return simulate(options); });
 }
