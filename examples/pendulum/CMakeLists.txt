@@ -43,15 +43,19 @@ add_test(NAME pendulum_demo
          COMMAND pendulum_demo --scenario all --controller all
                  --out ${CMAKE_CURRENT_BINARY_DIR}/pendulum_results)
 set_tests_properties(pendulum_demo PROPERTIES LABELS demo TIMEOUT 300)
-# Wrong arguments exit 2 with the usage, an unwritable --out exits 1 (check_arguments.cmake);
-# an out-of-range or non-numeric --rod-length-error names the accepted range, and the range's
-# ends run (0.2 s).
+# Wrong arguments exit 2 with the usage, an unknown option or stray argument is named as such,
+# every numeric range is in --help and in the message of a value outside it (NaN and ∞ too), the
+# range's ends run (0.2 s), an unwritable --out exits 1 before any simulation
+# (check_arguments.cmake).
 add_test(NAME pendulum_demo_arguments
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_demo> -DNAME=pendulum_demo
-                 "-DBAD_ARGUMENTS=--scenario,square;--controller,pid;--duration,0;--duration,-1;--duration,1e9;--pulse-amplitude,nan;--pulse-amplitude,1e300;--added-mass,0;--added-mass,inf;--friction,maybe;--seed,-3;--seed,1.5;--out,;--frobnicate,1;--scenario;--rod-length-error"
-                 "-DBAD_MESSAGES=--rod-length-error,0.5|--rod-length-error must be in [-0.3, 0.3], got 0.5;--rod-length-error,-0.31|--rod-length-error must be in [-0.3, 0.3], got -0.31;--rod-length-error,abc|--rod-length-error must be in [-0.3, 0.3], got abc;--rod-length-error,nan|--rod-length-error must be in [-0.3, 0.3], got nan;--rod-length-error,inf|--rod-length-error must be in [-0.3, 0.3], got inf"
+                 -DVERSION=${PROJECT_VERSION}
+                 "-DBAD_ARGUMENTS=--scenario,square;--controller,pid;--duration,0;--duration,-1;--duration,1e9;--pulse-amplitude,nan;--pulse-amplitude,1e300;--added-mass,0;--added-mass,inf;--friction,maybe;--seed,-3;--seed,1.5;--out,;--frobnicate,1;stray;--scenario;--rod-length-error"
+                 "-DBAD_MESSAGES=--rod-length-error,0.5|--rod-length-error must be in [-0.3, 0.3], got 0.5;--rod-length-error,-0.31|--rod-length-error must be in [-0.3, 0.3], got -0.31;--rod-length-error,abc|--rod-length-error must be in [-0.3, 0.3], got abc;--rod-length-error,nan|--rod-length-error must be in [-0.3, 0.3], got nan;--rod-length-error,inf|--rod-length-error must be in [-0.3, 0.3], got inf;--frobnicate,1|unknown option --frobnicate;stray|unexpected positional argument 'stray';--duration,100000|--duration must be in (0, 3600], got 100000;--duration,inf|--duration must be in (0, 3600], got inf;--pulse-amplitude,nan|--pulse-amplitude must be in [-100, 100], got nan;--added-mass,0|--added-mass must be in (0, 10], got 0;--seed,1.5|--seed must be an integer in [0, 1.8e+19), got 1.5"
+                 "-DHELP_TEXTS=in (0, 3600];in [-100, 100];in (0, 10];in [-0.3, 0.3];an integer in [0, 1.8e+19)"
                  "-DGOOD_ARGUMENTS=--scenario,circle,--controller,mpc,--duration,0.2,--rod-length-error,0.3;--scenario,pulse,--controller,dr,--duration,0.2,--rod-length-error,-0.3"
                  -DOUT_ARGUMENTS=--scenario,circle,--controller,mpc,--duration,0.1
+                 -DLONG_ARGUMENTS=--scenario,added-mass,--controller,all,--duration,3600
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_arguments.cmake)
 
@@ -66,3 +70,9 @@ target_link_libraries(pendulum_tuning PRIVATE pendulum_controllers pendulum_prog
 add_dependencies(ampc_demo pendulum_tuning)
 add_test(NAME pendulum_tuning COMMAND pendulum_tuning --check)
 set_tests_properties(pendulum_tuning PROPERTIES TIMEOUT 600)
+add_test(NAME pendulum_tuning_arguments
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_tuning> -DNAME=pendulum_tuning
+                 -DVERSION=${PROJECT_VERSION} "-DBAD_ARGUMENTS=--frobnicate;stray;--check,1"
+                 "-DBAD_MESSAGES=--frobnicate|unknown option --frobnicate"
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_arguments.cmake)

@@ -10,8 +10,8 @@
 namespace pendulum::cli {
 
 std::string Range::text() const {
-  return std::string(low_open ? "(" : "[") + format_number(low) + ", " + format_number(high) +
-         (high_open ? ")" : "]");
+  return std::string(whole ? "an integer in " : "in ") + (low_open ? "(" : "[") +
+         format_number(low) + ", " + format_number(high) + (high_open ? ")" : "]");
 }
 
 double parse_number(const std::string& name, const std::string& text, const Range& range) {
@@ -21,8 +21,7 @@ double parse_number(const std::string& name, const std::string& text, const Rang
   const bool inside = (range.low_open ? value > range.low : value >= range.low) &&
                       (range.high_open ? value < range.high : value <= range.high);
   if (!number || !inside || (range.whole && value != std::floor(value))) {
-    throw CLI::ValidationError(name + " must be " + (range.whole ? "a whole number " : "") + "in " +
-                               range.text() + ", got " + text);
+    throw CLI::ValidationError(name + " must be " + range.text() + ", got " + text);
   }
   return value;
 }

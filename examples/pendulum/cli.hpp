@@ -35,12 +35,12 @@ struct Range {
   bool high_open = false;
   bool whole = false;
 
-  /// The interval as the messages write it, e.g. "(0, 3600]".
+  /// The range as --help and the messages write it: "in (0, 3600]", "an integer in [1, 100]".
   [[nodiscard]] std::string text() const;
 };
 
-/// Parses @p text as a number in @p range; throws CLI::ValidationError "<name> must be in
-/// <range>, got <text>" otherwise (CLI11 reports it as a usage error).
+/// Parses @p text as a number in @p range; throws CLI::ValidationError "<name> must be
+/// <range.text()>, got <text>" otherwise (CLI11 reports it as a usage error).
 [[nodiscard]] double parse_number(const std::string& name, const std::string& text,
                                   const Range& range);
 
@@ -65,7 +65,7 @@ CLI::Option* add_number(CLI::App& app, const std::string& name, T& target, const
       },
       help);
   // A validator that only describes: the check is parse_number's, whose message names the range.
-  option->type_name(type)->check(CLI::Validator("in " + range.text()));
+  option->type_name(type)->check(CLI::Validator(range.text()));
   if constexpr (std::is_arithmetic_v<T>) {
     option->default_str(format_number(static_cast<double>(target)));
   }

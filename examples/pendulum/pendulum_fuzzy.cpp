@@ -15,25 +15,20 @@
 // the membership-shaded bands. See docs/fuzzy.md, section "Fuzzy study".
 #include <ampc/fuzzy/fuzzy.hpp>
 
+#include <pendulum/cli.hpp>
 #include <pendulum/controllers.hpp>
-
-#include <unistd.h>
+#include <pendulum/io.hpp>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
 #include <string>
-#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -133,38 +128,6 @@ constexpr std::array studies{
                     (1 + value) * pendulum::ControllerSettings{}.model_parameters.rod_length;
               }}};
 
-// "a|b|c" from the names of @p items.
-template <typename Range, typename Name>
-std::string joined_names(const Range& items, Name name) {
-  std::string text;
-  for (const auto& item : items) {
-    if (!text.empty()) text += '|';
-    text += name(item);
-  }
-  return text;
-}
-
-void print_usage(std::FILE* stream) {
-  const std::string study_names = joined_names(studies, [](const StudySpec& s) { return s.name; });
-  const std::string controller_names = joined_names(
-      pendulum::all_controllers, [](pendulum::ControllerKind c) { return pendulum::to_string(c); });
-  std::fprintf(
-      stream,
-      "usage: pendulum_fuzzy --study %s|all [--levels M] [--threads N]\n"
-      "                      [--controller %s|all] [--duration S] [--out DIR]\n"
-      "  --study       pulse: peak force p1 = <0, 5, 10> N of eq. 19, fuzzy r_x(t), x_c(t);\n"
-      "                added-mass: added mass p2 = <0, 1, 2> kg on the circle, fuzzy e_r(t);\n"
-      "                mismatch: plant rod length (1 + F) x the model's, F = <-0.15, 0, 0.15>,\n"
-      "                on the circle, fuzzy e_r(t)\n"
-      "  --levels      alpha-levels m >= 1 above mu = 0 (default 5; 2m + 1 runs per controller)\n"
-      "  --threads     worker threads, 0 = all hardware threads (default 0)\n"
-      "  --controller  outer-loop controller (default all)\n"
-      "  --duration    simulated seconds per run, > 0 (default: pulse 6, added-mass 10,\n"
-      "                mismatch 20)\n"
-      "  --out         directory for the CSV files (default fuzzy_results)\n",
-      study_names.c_str(), controller_names.c_str());
-}
-
 struct Options {
   std::vector<const StudySpec*> studies;
   std::vector<pendulum::ControllerKind> controllers{pendulum::all_controllers.begin(),
@@ -175,77 +138,43 @@ struct Options {
   std::string out = "fuzzy_results";
 };
 
-std::optional<double> parse_number(std::string_view text) {
-  const std::string copy(text);
-  char* end = nullptr;
-  const double value = std::strtod(copy.c_str(), &end);
-  if (copy.empty() || end != copy.c_str() + copy.size() || !std::isfinite(value)) {
-    return std::nullopt;
-  }
-  return value;
-}
-
-std::optional<unsigned> parse_count(std::string_view text, unsigned low, unsigned high) {
-  const auto v = parse_number(text);
-  if (!v || *v != std::floor(*v) || *v < low || *v > high) return std::nullopt;
-  return static_cast<unsigned>(*v);
-}
-
-// Parses the command line; nullopt (after printing why) on any error.
-std::optional<Options> parse(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view flag = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "pendulum_fuzzy: %s needs a value\n", argv[i]);
-      return std::nullopt;
-    }
-    const std::string_view value = argv[++i];
-    bool ok = true;
-    if (flag == "--study") {
-      options.studies.clear();
-      for (const StudySpec& s : studies) {
-        if (value == "all" || value == s.name) options.studies.push_back(&s);
-      }
-      ok = !options.studies.empty();
-    } else if (flag == "--levels") {
-      const auto m = parse_count(value, 1, 100);
-      ok = m.has_value();
-      if (ok) options.levels = *m;
-    } else if (flag == "--threads") {
-      const auto n = parse_count(value, 0, 1024);
-      ok = n.has_value();
-      if (ok) options.threads = *n;
-    } else if (flag == "--controller") {
-      if (value == "all") {
-        options.controllers.assign(pendulum::all_controllers.begin(),
-                                   pendulum::all_controllers.end());
-      } else if (const auto c = pendulum::parse_controller(value)) {
-        options.controllers = {*c};
-      } else {
-        ok = false;
-      }
-    } else if (flag == "--duration") {
-      const auto v = parse_number(value);
-      ok = v && *v >= pendulum::outer_sample_time && *v <= 3600;
-      if (ok) options.duration = *v;
-    } else if (flag == "--out") {
-      ok = !value.empty();
-      options.out = std::string(value);
-    } else {
-      std::fprintf(stderr, "pendulum_fuzzy: unknown option %s\n", argv[i - 1]);
-      return std::nullopt;
-    }
-    if (!ok) {
-      std::fprintf(stderr, "pendulum_fuzzy: invalid value '%s' for %s\n", argv[i], argv[i - 1]);
-      return std::nullopt;
-    }
-  }
-  if (options.studies.empty()) {
-    std::fputs("pendulum_fuzzy: --study is required\n", stderr);
-    return std::nullopt;
-  }
-  return options;
+void add_options(CLI::App& app, Options& options) {
+  using pendulum::cli::Range;
+  std::vector<std::string> study_names{"all"};
+  for (const StudySpec& s : studies) study_names.emplace_back(s.name);
+  app.add_option_function<std::string>(
+         "--study",
+         [&options](const std::string& name) {
+           options.studies.clear();
+           for (const StudySpec& s : studies) {
+             if (name == "all" || name == s.name) options.studies.push_back(&s);
+           }
+         },
+         "the fuzzy parameter (below)")
+      ->check(CLI::IsMember(study_names))
+      ->required();
+  app.footer(
+      "Studies:\n"
+      "  pulse       peak force p1 = <0, 5, 10> N of eq. 19; fuzzy r_x(t), x_c(t)\n"
+      "  added-mass  added mass p2 = <0, 1, 2> kg on the circle; fuzzy e_r(t)\n"
+      "  mismatch    plant rod length (1 + F) x the model's, F = <-0.15, 0, 0.15>, on the\n"
+      "              circle; fuzzy e_r(t)");
+  pendulum::cli::add_number(app, "--levels", options.levels,
+                            Range{.low = 1, .high = 100, .whole = true}, "M",
+                            "alpha-levels m above mu = 0 (2m + 1 runs per controller)");
+  pendulum::cli::add_number(app, "--threads", options.threads,
+                            Range{.low = 0, .high = 1024, .whole = true}, "N",
+                            "worker threads, 0 = all hardware threads");
+  pendulum::cli::add_choice_or_all(app, "--controller", options.controllers,
+                                   pendulum::all_controllers, "outer-loop controller");
+  pendulum::cli::add_number(app, "--duration", options.duration,
+                            Range{.low = pendulum::outer_sample_time, .high = 3600}, "S",
+                            "simulated seconds per run (default: pulse 6, added-mass 10, "
+                            "mismatch 20)");
+  app.add_option("--out", options.out, "directory for the CSV files (created if missing)")
+      ->type_name("DIR")
+      ->check(pendulum::cli::non_empty())
+      ->capture_default_str();
 }
 
 // The model of one study and controller: parameter value → the concatenated output
@@ -299,69 +228,30 @@ class StudyModel {
   double duration_;
 };
 
-// Progress over all transformations of the program, drawn on stderr when it is a terminal.
-class ProgressBar {
- public:
-  ProgressBar(std::size_t total, bool enabled) : total_(total), enabled_(enabled) {}
-
-  // The callback of one transformation; `label` names it on the bar.
-  [[nodiscard]] std::function<bool(std::size_t, std::size_t)> callback(std::string label) {
-    if (!enabled_) return {};
-    return [this, label = std::move(label)](std::size_t done, std::size_t) {
-      draw(base_ + done, label);
-      return true;
-    };
-  }
-  void finish_transformation(std::size_t evaluations) { base_ += evaluations; }
-  // Clears the bar before other output.
-  void clear() const {
-    if (enabled_) std::fputs("\r\033[K", stderr);
-  }
-
- private:
-  void draw(std::size_t done, const std::string& label) const {
-    constexpr int width = 30;
-    const double fraction =
-        total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1;
-    const int filled = static_cast<int>(fraction * width);
-    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
-    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu runs  %-20s %6.1f s", filled,
-                 "##############################", width - filled, "", done, total_, label.c_str(),
-                 elapsed.count());
-    std::fflush(stderr);
-  }
-
-  std::size_t total_;
-  bool enabled_;
-  std::size_t base_ = 0;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
-
 // Writes one CSV: t, then for every signal and level j the cut [lo, hi] at μ_j = j/m.
-bool write_csv(const std::filesystem::path& path, const StudySpec& study, const StudyModel& model,
+void write_csv(const std::filesystem::path& path, const StudySpec& study, const StudyModel& model,
                const fz::TransformationResult<double>& result, std::size_t levels) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr) return false;
-  std::fputs("t", file);
+  std::vector<std::string> columns{"t"};
   for (const SignalSpec& s : study.signals) {
     for (std::size_t j = 0; j <= levels; ++j) {
-      const double mu = static_cast<double>(j) / static_cast<double>(levels);
-      std::fprintf(file, ",%s_lo_mu%.4g,%s_hi_mu%.4g", s.name, mu, s.name, mu);
+      char mu[32];
+      std::snprintf(mu, sizeof mu, "%.4g", static_cast<double>(j) / static_cast<double>(levels));
+      columns.push_back(std::string(s.name) + "_lo_mu" + mu);
+      columns.push_back(std::string(s.name) + "_hi_mu" + mu);
     }
   }
-  std::fputc('\n', file);
+  pendulum::io::CsvWriter csv(path, columns);
   const std::size_t k = model.samples();
   for (std::size_t i = 0; i < k; ++i) {
-    std::fprintf(file, "%.3f", static_cast<double>(i) * pendulum::outer_sample_time);
+    csv.fixed(static_cast<double>(i) * pendulum::outer_sample_time, 3);
     for (std::size_t s = 0; s < study.signals.size(); ++s) {
       for (const fz::Interval<double>& cut : result.outputs[s * k + i].cuts()) {
-        std::fprintf(file, ",%.9g,%.9g", cut.lower, cut.upper);
+        csv.number(cut.lower).number(cut.upper);
       }
     }
-    std::fputc('\n', file);
+    csv.end_row();
   }
-  const bool ok = std::ferror(file) == 0;
-  return std::fclose(file) == 0 && ok;
+  csv.close();
 }
 
 // One row of the summary: the fuzzy measure of one study and controller.
@@ -425,72 +315,48 @@ void print_study(const StudySpec& study, const fz::TriangularFuzzyNumber<>& para
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
-      print_usage(stdout);
-      return 0;
-    }
-  }
-  const auto options = parse(argc, argv);
-  if (!options) {
-    print_usage(stderr);
-    return 2;
-  }
+// Runs the chosen studies: the CSVs into options.out, the summary on stdout.
+int run_studies(const Options& options) {
   // Refuse an unusable output directory before hours of simulation, not after.
-  const std::filesystem::path out(options->out);
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  if (error || !std::filesystem::is_directory(out)) {
-    std::fprintf(stderr, "pendulum_fuzzy: cannot create the output directory '%s': %s\n",
-                 options->out.c_str(), error ? error.message().c_str() : "not a directory");
-    return 1;
-  }
-  {
-    const std::filesystem::path probe = out / ".pendulum_fuzzy_write_test";
-    std::FILE* file = std::fopen(probe.c_str(), "w");
-    if (file == nullptr || std::fclose(file) != 0) {
-      std::fprintf(stderr, "pendulum_fuzzy: cannot write into the output directory '%s': %s\n",
-                   options->out.c_str(), std::strerror(errno));
-      return 1;
-    }
-    std::filesystem::remove(probe, error);
-  }
+  const std::filesystem::path out(options.out);
+  pendulum::io::prepare_output_directory(out);
 
   const fz::TransformationForm form = fz::TransformationForm::General;
   const auto runs_per_controller = [&](const StudySpec& study) {
     const std::array parameter{study.fuzzy_parameter()};
-    return fz::count_evaluations(parameter, options->levels, form).value;
+    return fz::count_evaluations(parameter, options.levels, form).value;
   };
   std::size_t total = 0;
-  for (const StudySpec* study : options->studies) {
-    total += runs_per_controller(*study) * options->controllers.size();
+  for (const StudySpec* study : options.studies) {
+    total += runs_per_controller(*study) * options.controllers.size();
   }
-  ProgressBar progress(total, isatty(fileno(stderr)) != 0);
+  pendulum::io::Progress progress(total);
   const unsigned threads =
-      options->threads > 0 ? options->threads : std::max(1u, std::thread::hardware_concurrency());
+      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
 
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
-  for (const StudySpec* study : options->studies) {
+  for (const StudySpec* study : options.studies) {
     const fz::TriangularFuzzyNumber<> parameter = study->fuzzy_parameter();
     const std::array params{parameter};
-    const double duration = options->duration.value_or(study->duration);
+    const double duration = options.duration.value_or(study->duration);
     std::vector<MeasureRow> measure_rows;
     std::vector<ControllerRow> controller_rows;
-    for (const pendulum::ControllerKind kind : options->controllers) {
+    for (const pendulum::ControllerKind kind : options.controllers) {
       const StudyModel model(*study, kind, duration);
       fz::TransformationOptions transformation;
       transformation.threads = threads;
-      transformation.progress =
-          progress.callback(std::string(study->name) + " " + pendulum::to_string(kind));
+      transformation.progress = [&progress, label = std::string(study->name) + " " +
+                                                    pendulum::to_string(kind)](std::size_t done,
+                                                                               std::size_t) {
+        progress.show(done, label);
+        return true;
+      };
       const auto run_start = std::chrono::steady_clock::now();
       const auto result =
-          fz::transformation_method(params, options->levels, model, form, transformation);
+          fz::transformation_method(params, options.levels, model, form, transformation);
       const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - run_start;
-      progress.finish_transformation(runs_per_controller(*study));
+      progress.finish_part(runs_per_controller(*study));
       if (!result) {
         // Report and go on: the other controllers' results are still worth having.
         progress.clear();
@@ -509,11 +375,7 @@ int main(int argc, char** argv) {
       }
       const std::filesystem::path path =
           out / (std::string("fuzzy_") + study->name + "_" + pendulum::to_string(kind) + ".csv");
-      if (!write_csv(path, *study, model, result, options->levels)) {
-        progress.clear();
-        std::fprintf(stderr, "pendulum_fuzzy: cannot write '%s'\n", path.c_str());
-        return 1;
-      }
+      write_csv(path, *study, model, result, options.levels);
 
       for (std::size_t m = 0; m < study->measures.size(); ++m) {
         const std::size_t index = model.measure_offset() + m;
@@ -549,15 +411,28 @@ int main(int argc, char** argv) {
       controller_rows.push_back(std::move(row));
     }
     progress.clear();
-    print_study(*study, parameter, options->levels, duration, measure_rows, controller_rows);
+    print_study(*study, parameter, options.levels, duration, measure_rows, controller_rows);
   }
   progress.clear();
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
   std::printf("\n%zu closed-loop runs on %u threads in %.2f s; CSV files in %s\n", total, threads,
-              wall.count(), options->out.c_str());
+              wall.count(), options.out.c_str());
   if (failures > 0) {
     std::fprintf(stderr, "pendulum_fuzzy: %d of the transformations failed\n", failures);
-    return 1;
+    return pendulum::cli::failure;
   }
-  return 0;
+  return pendulum::cli::success;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Fuzzy-arithmetical uncertainty analysis of the pendulum controllers (transformation "
+      "method): one CSV per study and controller, a summary table on stdout.",
+      "pendulum_fuzzy"};
+  pendulum::cli::configure(app);
+  Options options;
+  add_options(app, options);
+  return pendulum::cli::run(app, argc, argv, [&options] { return run_studies(options); });
 }

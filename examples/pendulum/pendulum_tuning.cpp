@@ -6,6 +6,7 @@
 // lowest; a candidate whose unconstrained linear loop is not stable for rod lengths ±15 % of
 // the model's (ampc::closed_loop_matrix) is excluded. `--check` exits 1 unless the chosen values
 // are the defaults of EstimatorTuning.
+#include <pendulum/cli.hpp>
 #include <pendulum/controllers.hpp>
 
 #include <algorithm>
@@ -14,7 +15,6 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
-#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -226,21 +226,9 @@ bool same_knobs(ControllerKind kind, const EstimatorTuning& a, const EstimatorTu
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  bool check = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "--check") {
-      check = true;
-    } else {
-      std::fprintf(stderr,
-                   "usage: pendulum_tuning [--check]\n"
-                   "  --check  exit 1 unless the chosen tuning is EstimatorTuning's default\n");
-      return arg == "--help" || arg == "-h" ? 0 : 2;
-    }
-  }
+// Chooses the tuning and prints the tables; with @p check, fails unless the choice is the
+// defaults.
+int tune(bool check) {
   const std::vector<TrainingCase> cases = training_set();
   std::vector<double> reference;
   for (const TrainingCase& c : cases) reference.push_back(measure(c, ControllerKind::Mpc, {}));
@@ -253,7 +241,7 @@ int main(int argc, char** argv) {
   if (!std::all_of(reference.begin(), reference.end(),
                    [](double r) { return std::isfinite(r) && r > 0; })) {
     std::fprintf(stderr, "pendulum_tuning: the nominal MPC is not bounded on the training set\n");
-    return 1;
+    return pendulum::cli::failure;
   }
 
   std::vector<Candidate> list = candidates();
@@ -305,7 +293,20 @@ int main(int argc, char** argv) {
   if (check && !defaults_chosen) {
     std::fprintf(stderr,
                  "pendulum_tuning: the chosen tuning differs from EstimatorTuning's defaults\n");
-    return 1;
+    return pendulum::cli::failure;
   }
-  return 0;
+  return pendulum::cli::success;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Chooses the estimator tuning of dr, adaptive and adaptive-dr on a training set disjoint "
+      "from the evaluation scenarios (docs/pendulum.md, \"Estimator tuning\").",
+      "pendulum_tuning"};
+  pendulum::cli::configure(app);
+  bool check = false;
+  app.add_flag("--check", check, "exit 1 unless the chosen tuning is EstimatorTuning's default");
+  return pendulum::cli::run(app, argc, argv, [&check] { return tune(check); });
 }
