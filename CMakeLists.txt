@@ -39,7 +39,7 @@ option(AMPC_BUILD_FUZZ_REPLAY
 option(AMPC_INSTALL "Generate the install and export rules" ON)
 
 # One clear message instead of a wall of CMake errors when a dependency is missing.
-set(AMPC_DEBIAN_PACKAGES "libeigen3-dev libboost-dev doctest-dev libbenchmark-dev")
+set(AMPC_DEBIAN_PACKAGES "libeigen3-dev libboost-dev doctest-dev libbenchmark-dev libcli11-dev")
 macro(ampc_require_package name)
   find_package(${name} ${ARGN} QUIET)
   if(NOT ${name}_FOUND)

@@ -27,6 +27,17 @@ if(NOT TARGET CLI11::CLI11)
   target_include_directories(CLI11::CLI11 INTERFACE ${AMPC_CLI11_INCLUDE_DIR})
 endif()
 
+# Without CLI11 the configuration stops with the package to install (as for Eigen and clang,
+# tests/CMakeLists.txt): the test hides CLI11's config file and the directory of its header.
+get_target_property(ampc_cli11_include_dirs CLI11::CLI11 INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME configure_without_cli11
+         COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}
+                 -B ${CMAKE_CURRENT_BINARY_DIR}/configure_without_cli11
+                 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON
+                 "-DCMAKE_IGNORE_PATH=${ampc_cli11_include_dirs}")
+set_tests_properties(configure_without_cli11 PROPERTIES LABELS install
+  PASS_REGULAR_EXPRESSION "sudo apt-get install -y libcli11-dev")
+
 # What the programs share, compiled once: the command-line conventions (cli.hpp) and the output
 # directory, CSV files and progress bar (io.hpp).
 add_library(pendulum_programs STATIC cli.cpp io.cpp)
