@@ -1,7 +1,7 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plots the CSV files written by pendulum_fuzzy as membership-shaded bands (Figures 5 and 9).
 
-Usage: /usr/bin/python3 plot_fuzzy.py [DIR [IMAGE_DIR]]
+Usage: plot_fuzzy.py [DIR [IMAGE_DIR]]
   DIR        the --out directory of pendulum_fuzzy (default ./fuzzy_results)
   IMAGE_DIR  where the PNGs go (default DIR)
 
@@ -11,45 +11,19 @@ adaptive-dr) and writes
   fuzzy_added_mass.png  fuzzy-valued quadratic tracking error e_r (Figure 9)
   fuzzy_mismatch.png    fuzzy-valued e_r with the plant's rod length (1 + F) x the model's
 Every α-cut [lo, hi] at level μ is drawn as a translucent band, so the colour deepens towards
-μ = 1; the line is the nominal run (μ = 1). Needs Debian's python3-matplotlib (the shebang is
-/usr/bin/python3 for that reason: a python3 earlier on PATH, e.g. pyenv's, may lack it).
+μ = 1; the line is the nominal run (μ = 1). Needs matplotlib (Debian's
+python3-matplotlib); a python3 without it hands over to /usr/bin/python3 (plot_common.py).
 """
 
 import csv
-import glob
 import os
 import re
 import sys
 
-try:
-    import matplotlib
-except ImportError:
-    sys.exit("plot_fuzzy.py: needs matplotlib; run it with Debian's /usr/bin/python3 "
-             "(apt-get install python3-matplotlib)")
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import controller_files, plt, report, save  # first: it checks for matplotlib
 from matplotlib.patches import Patch  # noqa: E402
 
-# Legend and colour of the known controllers, in the paper's order (as in plot_results.py); any
-# other controller found in the directory gets the next colour of SPARE_COLORS and its CSV name.
-CONTROLLERS = [("mpc", "MPC", "tab:blue"), ("adaptive", "adaptive MPC", "tab:red"),
-               ("dr", "MPC with disturbance rejection", "tab:green"),
-               ("adaptive-dr", "adaptive MPC with disturbance rejection", "tab:purple")]
-SPARE_COLORS = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 COLUMN = re.compile(r"^(?P<signal>.+)_(?P<side>lo|hi)_mu(?P<mu>[0-9.e+-]+)$")
-
-
-def controllers(directory, study):
-    """(key, label, colour, path) of every DIR/fuzzy_<study>_<controller>.csv: the known
-    controllers in the paper's order with their own colours, then the others sorted by name."""
-    prefix = os.path.join(directory, f"fuzzy_{study}_")
-    paths = {path[len(prefix):-len(".csv")]: path
-             for path in glob.glob(glob.escape(prefix) + "*.csv")}
-    known = [(key, label, color, paths[key]) for key, label, color in CONTROLLERS if key in paths]
-    others = sorted(set(paths) - {key for key, _, _ in CONTROLLERS})
-    return known + [(key, key, SPARE_COLORS[i % len(SPARE_COLORS)], paths[key])
-                    for i, key in enumerate(others)]
 
 
 def load(path):
@@ -92,7 +66,8 @@ def plot_study(directory, image_dir, study, panels, filename, title, per_control
                floor=None):
     """One panel per signal with all controllers; or, with per_controller, one panel per
     controller and signal on a shared logarithmic axis with its lower end at floor."""
-    found = [(label, color) + load(path) for _, label, color, path in controllers(directory, study)]
+    found = [(label, color) + load(path)
+             for _, label, color, path in controller_files(directory, f"fuzzy_{study}_")]
     if not found:
         return None
     groups = ([(panel, [run]) for run in found for panel in panels] if per_controller
@@ -114,11 +89,7 @@ def plot_study(directory, image_dir, study, panels, filename, title, per_control
     axes[0][0].legend(handles=handles, loc="best", fontsize=8,
                       title=f"band: μ = 0 (light) … 1 (line), m = {levels}", title_fontsize=8)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    path = os.path.join(image_dir, filename)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, os.path.join(image_dir, filename), dpi=110)
 
 
 def main(argv):
@@ -143,13 +114,7 @@ def main(argv):
                    "circle, plant rod length (1 + F) × the model's, F = ⟨−0.15, 0, 0.15⟩",
                    per_controller=True, floor=1e-3),
     ]
-    written = [w for w in written if w is not None]
-    if not written:
-        print(f"plot_fuzzy.py: no fuzzy_*.csv files in {directory}", file=sys.stderr)
-        return 1
-    for path in written:
-        print(path)
-    return 0
+    return report(written, f"no fuzzy_*.csv files in {directory}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plots the CSV files written by pendulum_demo like the paper's Figures 5, 8, 9 and 10.
 
-Usage: /usr/bin/python3 plot_results.py [DIR]   (DIR defaults to ./pendulum_results)
+Usage: plot_results.py [DIR]   (DIR defaults to ./pendulum_results)
 
 Reads DIR/<scenario>_<controller>.csv (every controller found, e.g. mpc, adaptive, dr,
 adaptive-dr) and writes into DIR:
@@ -10,63 +10,36 @@ adaptive-dr) and writes into DIR:
   fig10_added_mass.png  r_x, x_c and the estimated parameters theta of every controller that
                         has them (the adaptive ones) with the added mass (plus e_r on a
                         logarithmic axis, like Fig. 9)
-Needs Debian's python3-matplotlib (the shebang is /usr/bin/python3 for that reason: a python3
-earlier on PATH, e.g. pyenv's, may lack it).
+Needs matplotlib (Debian's python3-matplotlib); a python3 without it hands over to
+/usr/bin/python3 (plot_common.py).
 """
 
 import csv
-import glob
 import math
 import os
 import sys
 
-try:
-    import matplotlib
-except ImportError:
-    sys.exit("plot_results.py: needs matplotlib; run it with Debian's /usr/bin/python3 "
-             "(apt-get install python3-matplotlib)")
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-# Legend and colour of the known controllers, in the paper's order; any other controller found
-# in the directory gets the next colour of SPARE_COLORS and its CSV name as label.
-CONTROLLERS = [("mpc", "MPC", "tab:blue"), ("adaptive", "adaptive MPC", "tab:red"),
-               ("dr", "MPC with disturbance rejection", "tab:green"),
-               ("adaptive-dr", "adaptive MPC with disturbance rejection", "tab:purple")]
-SPARE_COLORS = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+from plot_common import controller_files, plt, report, save
 
 
-def controllers_in(names):
-    """(key, label, colour) of every controller key in names: the known ones in the paper's
-    order with their own colours, then the others sorted by name."""
-    known = [c for c in CONTROLLERS if c[0] in names]
-    others = sorted(set(names) - {c[0] for c in CONTROLLERS})
-    return known + [(key, key, SPARE_COLORS[i % len(SPARE_COLORS)])
-                    for i, key in enumerate(others)]
-
-
-def load(directory, scenario, controller):
-    path = os.path.join(directory, f"{scenario}_{controller}.csv")
-    if not os.path.exists(path):
-        return None
+def load(path):
+    """{column: [values]}: numbers as floats (an empty field as NaN), other fields as text."""
     columns = {}
     with open(path, newline="") as handle:
         for row in csv.DictReader(handle):
             for key, value in row.items():
                 try:
-                    columns.setdefault(key, []).append(float(value) if value != "" else float("nan"))
+                    number = float(value) if value != "" else float("nan")
                 except ValueError:
-                    columns.setdefault(key, []).append(value)
+                    number = value
+                columns.setdefault(key, []).append(number)
     return columns
 
 
 def runs(directory, scenario):
     """[(key, label, colour, columns)] of every DIR/<scenario>_<controller>.csv."""
-    prefix = os.path.join(directory, f"{scenario}_")
-    names = [path[len(prefix):-len(".csv")] for path in glob.glob(glob.escape(prefix) + "*.csv")]
-    return [(key, label, color, load(directory, scenario, key))
-            for key, label, color in controllers_in(names)]
+    return [(key, label, color, load(path))
+            for key, label, color, path in controller_files(directory, f"{scenario}_")]
 
 
 def has_parameters(columns):
@@ -87,11 +60,7 @@ def plot_pulse(directory):
     for axis in (left, right):
         axis.grid(True, alpha=0.3)
     left.legend()
-    fig.tight_layout()
-    path = os.path.join(directory, "fig5_pulse.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, os.path.join(directory, "fig5_pulse.png"), dpi=120)
 
 
 def plot_circle(directory):
@@ -110,11 +79,7 @@ def plot_circle(directory):
     for axis in (left, right):
         axis.grid(True, alpha=0.3)
     left.legend()
-    fig.tight_layout()
-    path = os.path.join(directory, "fig8_circle.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, os.path.join(directory, "fig8_circle.png"), dpi=120)
 
 
 def plot_added_mass(directory):
@@ -154,11 +119,7 @@ def plot_added_mass(directory):
     position.legend(fontsize=8)
     if adaptive:
         parameters.legend(fontsize=7 if len(adaptive) > 1 else 8, ncol=2)
-    fig.tight_layout()
-    path = os.path.join(directory, "fig10_added_mass.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, os.path.join(directory, "fig10_added_mass.png"), dpi=120)
 
 
 def main(argv):
@@ -169,13 +130,8 @@ def main(argv):
     if not os.path.isdir(directory):
         print(f"plot_results.py: no such directory: {directory}", file=sys.stderr)
         return 1
-    written = [p for p in (plot_pulse(directory), plot_circle(directory), plot_added_mass(directory)) if p]
-    if not written:
-        print(f"plot_results.py: no pendulum_demo CSV files in {directory}", file=sys.stderr)
-        return 1
-    for path in written:
-        print(path)
-    return 0
+    return report([plot_pulse(directory), plot_circle(directory), plot_added_mass(directory)],
+                  f"no pendulum_demo CSV files in {directory}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,63 @@
+"""What plot_results.py and plot_fuzzy.py share: matplotlib (headless), the controllers' labels
+and colours, finding the CSV files of one scenario or study, saving a figure and the scripts'
+ending (the written paths on stdout, exit 1 when there was nothing to plot).
+"""
+
+import glob
+import os
+import sys
+
+DEBIAN_PYTHON = "/usr/bin/python3"
+
+try:
+    import matplotlib
+except ImportError:
+    # The python3 first on PATH (pyenv's, say) may lack matplotlib where Debian's has it: run the
+    # script again with Debian's, once.
+    if (os.path.exists(DEBIAN_PYTHON)
+            and os.path.realpath(sys.executable) != os.path.realpath(DEBIAN_PYTHON)):
+        os.execv(DEBIAN_PYTHON, [DEBIAN_PYTHON] + sys.argv)
+    sys.exit(f"{os.path.basename(sys.argv[0])}: needs matplotlib (Debian: apt-get install "
+             "python3-matplotlib)")
+
+matplotlib.use("Agg")  # files only, no display needed
+import matplotlib.pyplot as plt  # noqa: E402  (after use(); the scripts import it from here)
+
+# Legend and colour of the known controllers, in the paper's order; any other controller found
+# in the directory gets the next colour of SPARE_COLORS and its CSV name as label.
+CONTROLLERS = [("mpc", "MPC", "tab:blue"), ("adaptive", "adaptive MPC", "tab:red"),
+               ("dr", "MPC with disturbance rejection", "tab:green"),
+               ("adaptive-dr", "adaptive MPC with disturbance rejection", "tab:purple")]
+SPARE_COLORS = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+
+
+def controller_files(directory, prefix):
+    """[(key, label, colour, path)] of every DIR/<prefix><controller>.csv: the known controllers
+    in the paper's order with their own colours, then the others sorted by name."""
+    start = os.path.join(directory, prefix)
+    paths = {path[len(start):-len(".csv")]: path
+             for path in glob.glob(glob.escape(start) + "*.csv")}
+    known = [(key, label, color, paths[key]) for key, label, color in CONTROLLERS if key in paths]
+    others = sorted(set(paths) - {key for key, _, _ in CONTROLLERS})
+    return known + [(key, key, SPARE_COLORS[i % len(SPARE_COLORS)], paths[key])
+                    for i, key in enumerate(others)]
+
+
+def save(fig, path, dpi):
+    """Writes and closes fig; returns path."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def report(written, nothing_found):
+    """Prints the paths of the written figures (None: not drawn, no data); returns the exit code,
+    1 with nothing_found on stderr when no figure was drawn."""
+    written = [path for path in written if path is not None]
+    if not written:
+        print(f"{os.path.basename(sys.argv[0])}: {nothing_found}", file=sys.stderr)
+        return 1
+    for path in written:
+        print(path)
+    return 0
