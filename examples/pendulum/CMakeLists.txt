@@ -38,10 +38,10 @@ add_test(NAME configure_without_cli11
 set_tests_properties(configure_without_cli11 PROPERTIES LABELS install
   PASS_REGULAR_EXPRESSION "sudo apt-get install -y libcli11-dev")
 
-# What the programs share, compiled once: the command-line conventions (cli.hpp) and the output
-# directory, CSV files and progress bar (io.hpp).
+# What the programs share, compiled once: the command line (cli.hpp, the only file that includes
+# CLI11, hence PRIVATE) and the output directory, CSV files and progress bar (io.hpp).
 add_library(pendulum_programs STATIC cli.cpp io.cpp)
-target_link_libraries(pendulum_programs PUBLIC CLI11::CLI11 PRIVATE ampc_warnings)
+target_link_libraries(pendulum_programs PRIVATE CLI11::CLI11 ampc_warnings)
 target_compile_features(pendulum_programs PUBLIC cxx_std_20)
 target_include_directories(pendulum_programs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(pendulum_programs PRIVATE AMPC_VERSION="${PROJECT_VERSION}")

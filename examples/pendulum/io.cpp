@@ -12,23 +12,28 @@ namespace pendulum::io {
 void prepare_output_directory(const std::filesystem::path& directory) {
   std::error_code error;
   std::filesystem::create_directories(directory, error);
-  if (error || !std::filesystem::is_directory(directory)) {
+  if (!error && !std::filesystem::is_directory(directory, error) && !error) {
+    error = std::make_error_code(std::errc::not_a_directory);
+  }
+  if (error) {
     throw Error("cannot create the output directory '" + directory.string() +
-                "': " + (error ? error.message() : "not a directory"));
+                "': " + error.message());
   }
   const std::filesystem::path probe = directory / ".ampc_write_probe";
   std::FILE* file = std::fopen(probe.c_str(), "w");
   if (file == nullptr || std::fclose(file) != 0) {
+    const int code = errno;
     throw Error("cannot write into the output directory '" + directory.string() +
-                "': " + std::strerror(errno));
+                "': " + std::strerror(code));
   }
-  std::filesystem::remove(probe, error);
+  std::filesystem::remove(probe, error);  // a probe left behind is harmless
 }
 
 CsvWriter::CsvWriter(std::filesystem::path path, const std::vector<std::string>& columns)
     : path_(std::move(path)), file_(std::fopen(path_.c_str(), "w")) {
   if (file_ == nullptr) {
-    throw Error("cannot write '" + path_.string() + "': " + std::strerror(errno));
+    const int code = errno;
+    throw Error("cannot write '" + path_.string() + "': " + std::strerror(code));
   }
   for (const std::string& column : columns) text(column);
   end_row();

@@ -31,38 +31,30 @@ struct Options {
   std::string out = "pendulum_results";
 };
 
-void add_options(CLI::App& app, Options& options) {
+void add_options(pendulum::cli::Parser& parser, Options& options) {
   using pendulum::cli::Range;
-  pendulum::cli::add_choice_or_all(app, "--scenario", options.scenarios, pendulum::all_scenarios,
-                                   "experiment");
-  pendulum::cli::add_choice_or_all(app, "--controller", options.controllers,
-                                   pendulum::all_controllers, "outer-loop controller");
-  pendulum::cli::add_number(app, "--duration", options.settings.duration,
-                            Range{.low = 0, .high = 3600, .low_open = true}, "S",
-                            "simulated seconds per run");
+  parser.choice_or_all("--scenario", options.scenarios, pendulum::all_scenarios, "experiment");
+  parser.choice_or_all("--controller", options.controllers, pendulum::all_controllers,
+                       "outer-loop controller");
+  parser.number("--duration", options.settings.duration,
+                Range{.low = 0, .high = 3600, .low_open = true}, "S", "simulated seconds per run");
   // 20× the paper's pulse; beyond, the model's range ends.
-  pendulum::cli::add_number(app, "--pulse-amplitude", options.settings.pulse_amplitude,
-                            Range{.low = -100, .high = 100}, "N", "p1 of eq. 19 in N");
+  parser.number("--pulse-amplitude", options.settings.pulse_amplitude,
+                Range{.low = -100, .high = 100}, "N", "p1 of eq. 19 in N");
   // 0: the mass matrix is singular (run the circle instead).
-  pendulum::cli::add_number(app, "--added-mass", options.settings.added_mass,
-                            Range{.low = 0, .high = 10, .low_open = true}, "KG",
-                            "m_a of Fig. 7 in kg");
-  app.add_option_function<std::string>(
-         "--friction", [&options](const std::string& v) { options.friction = v == "on"; },
-         "belt friction in the plant")
-      ->check(CLI::IsMember({"on", "off"}))
-      ->default_str("on");
-  pendulum::cli::add_number(app, "--rod-length-error", options.rod_length_error,
-                            Range{.low = -0.3, .high = 0.3}, "F",
-                            "plant rod length L_r = (1 + F) x the model's (the controllers keep "
-                            "the model's)");
-  pendulum::cli::add_number(app, "--seed", options.seed,
-                            Range{.low = 0, .high = 1.8e19, .high_open = true, .whole = true}, "N",
-                            "encoder-noise seed");
-  app.add_option("--out", options.out, "directory for the CSV files (created if missing)")
-      ->type_name("DIR")
-      ->check(pendulum::cli::non_empty())
-      ->capture_default_str();
+  parser.number("--added-mass", options.settings.added_mass,
+                Range{.low = 0, .high = 10, .low_open = true}, "KG", "m_a of Fig. 7 in kg");
+  parser.choice(
+      "--friction", {"on", "off"},
+      [&options](const std::string& v) { options.friction = v == "on"; }, "on",
+      "belt friction in the plant");
+  parser.number("--rod-length-error", options.rod_length_error, Range{.low = -0.3, .high = 0.3},
+                "F",
+                "plant rod length L_r = (1 + F) x the model's (the controllers keep the model's)");
+  parser.number("--seed", options.seed,
+                Range{.low = 0, .high = 1.8e19, .high_open = true, .integer = true}, "N",
+                "encoder-noise seed");
+  parser.directory("--out", options.out, "directory for the CSV files (created if missing)");
 }
 
 const std::vector<std::string> csv_columns{
@@ -165,12 +157,11 @@ int simulate(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  pendulum::cli::Parser parser(
+      "pendulum_demo",
       "The paper's 3D pendulum: scenarios x controllers on the nonlinear plant; prints one "
-      "comparison table and writes one CSV per run, <scenario>_<controller>.csv.",
-      "pendulum_demo"};
-  pendulum::cli::configure(app);
+      "comparison table and writes one CSV per run, <scenario>_<controller>.csv.");
   Options options;
-  add_options(app, options);
-  return pendulum::cli::run(app, argc, argv, [&options] { return simulate(options); });
+  add_options(parser, options);
+  return parser.run(argc, argv, [&options] { return simulate(options); });
 }

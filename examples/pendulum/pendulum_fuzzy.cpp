@@ -138,43 +138,34 @@ struct Options {
   std::string out = "fuzzy_results";
 };
 
-void add_options(CLI::App& app, Options& options) {
+void add_options(pendulum::cli::Parser& parser, Options& options) {
   using pendulum::cli::Range;
   std::vector<std::string> study_names{"all"};
   for (const StudySpec& s : studies) study_names.emplace_back(s.name);
-  app.add_option_function<std::string>(
-         "--study",
-         [&options](const std::string& name) {
-           options.studies.clear();
-           for (const StudySpec& s : studies) {
-             if (name == "all" || name == s.name) options.studies.push_back(&s);
-           }
-         },
-         "the fuzzy parameter (below)")
-      ->check(CLI::IsMember(study_names))
-      ->required();
-  app.footer(
+  parser.choice(
+      "--study", study_names,
+      [&options](const std::string& name) {
+        for (const StudySpec& s : studies) {
+          if (name == "all" || name == s.name) options.studies.push_back(&s);
+        }
+      },
+      "", "the fuzzy parameter (below)");
+  parser.footer(
       "Studies:\n"
       "  pulse       peak force p1 = <0, 5, 10> N of eq. 19; fuzzy r_x(t), x_c(t)\n"
       "  added-mass  added mass p2 = <0, 1, 2> kg on the circle; fuzzy e_r(t)\n"
       "  mismatch    plant rod length (1 + F) x the model's, F = <-0.15, 0, 0.15>, on the\n"
       "              circle; fuzzy e_r(t)");
-  pendulum::cli::add_number(app, "--levels", options.levels,
-                            Range{.low = 1, .high = 100, .whole = true}, "M",
-                            "alpha-levels m above mu = 0 (2m + 1 runs per controller)");
-  pendulum::cli::add_number(app, "--threads", options.threads,
-                            Range{.low = 0, .high = 1024, .whole = true}, "N",
-                            "worker threads, 0 = all hardware threads");
-  pendulum::cli::add_choice_or_all(app, "--controller", options.controllers,
-                                   pendulum::all_controllers, "outer-loop controller");
-  pendulum::cli::add_number(app, "--duration", options.duration,
-                            Range{.low = pendulum::outer_sample_time, .high = 3600}, "S",
-                            "simulated seconds per run (default: pulse 6, added-mass 10, "
-                            "mismatch 20)");
-  app.add_option("--out", options.out, "directory for the CSV files (created if missing)")
-      ->type_name("DIR")
-      ->check(pendulum::cli::non_empty())
-      ->capture_default_str();
+  parser.number("--levels", options.levels, Range{.low = 1, .high = 100, .integer = true}, "M",
+                "alpha-levels m above mu = 0 (2m + 1 runs per controller)");
+  parser.number("--threads", options.threads, Range{.low = 0, .high = 1024, .integer = true}, "N",
+                "worker threads, 0 = all hardware threads");
+  parser.choice_or_all("--controller", options.controllers, pendulum::all_controllers,
+                       "outer-loop controller");
+  parser.number("--duration", options.duration,
+                Range{.low = pendulum::outer_sample_time, .high = 3600}, "S",
+                "simulated seconds per run (default: pulse 6, added-mass 10, mismatch 20)");
+  parser.directory("--out", options.out, "directory for the CSV files (created if missing)");
 }
 
 // The model of one study and controller: parameter value → the concatenated output
@@ -427,12 +418,11 @@ int run_studies(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  pendulum::cli::Parser parser(
+      "pendulum_fuzzy",
       "Fuzzy-arithmetical uncertainty analysis of the pendulum controllers (transformation "
-      "method): one CSV per study and controller, a summary table on stdout.",
-      "pendulum_fuzzy"};
-  pendulum::cli::configure(app);
+      "method): one CSV per study and controller, a summary table on stdout.");
   Options options;
-  add_options(app, options);
-  return pendulum::cli::run(app, argc, argv, [&options] { return run_studies(options); });
+  add_options(parser, options);
+  return parser.run(argc, argv, [&options] { return run_studies(options); });
 }

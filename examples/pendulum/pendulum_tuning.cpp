@@ -301,12 +301,11 @@ int tune(bool check) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  pendulum::cli::Parser parser(
+      "pendulum_tuning",
       "Chooses the estimator tuning of dr, adaptive and adaptive-dr on a training set disjoint "
-      "from the evaluation scenarios (docs/pendulum.md, \"Estimator tuning\").",
-      "pendulum_tuning"};
-  pendulum::cli::configure(app);
+      "from the evaluation scenarios (docs/pendulum.md, \"Estimator tuning\").");
   bool check = false;
-  app.add_flag("--check", check, "exit 1 unless the chosen tuning is EstimatorTuning's default");
-  return pendulum::cli::run(app, argc, argv, [&check] { return tune(check); });
+  parser.flag("--check", check, "exit 1 unless the chosen tuning is EstimatorTuning's default");
+  return parser.run(argc, argv, [&check] { return tune(check); });
 }
