@@ -99,7 +99,7 @@ set_tests_properties(configure_without_eigen PROPERTIES LABELS install
 # pulls in no threading header (the fuzzy module has its own target).
 add_library(ampc_no_exceptions OBJECT no_exceptions/runtime_headers.cpp
                                       no_exceptions/control_without_threads.cpp)
-target_link_libraries(ampc_no_exceptions PRIVATE ampc::ampc ampc_warnings)
+target_link_libraries(ampc_no_exceptions PRIVATE ampc::sim ampc_warnings)
 target_compile_options(ampc_no_exceptions PRIVATE -fno-exceptions)
 
 # Compile-fail tests: each file must be rejected with the message on its `// expect:` line.

@@ -5,6 +5,7 @@
 #include <ampc/estimation/estimation.hpp>
 #include <ampc/mpc/mpc.hpp>
 #include <ampc/qp/qp.hpp>
+#include <ampc/sim/sim.hpp>
 
 template struct ampc::StateSpace<4, 2, 2>;
 template struct ampc::DiscreteStateSpace<4, 2, 2>;
@@ -33,7 +34,19 @@ struct NoExceptMeasurement {
 }  // namespace
 template class ampc::UnscentedKalmanFilter<3, 1, 2, NoExceptProcess, NoExceptMeasurement>;
 
-// MPC: the three controllers at small sizes (the linear one with soft output limits).
+// MPC: the controllers at small sizes (the linear one with soft output limits).
 template class ampc::LinearMpc<4, 2, 2, 10, 3, double, 5>;
 template class ampc::OffsetFreeMpc<4, 2, 2, 2, 10, 3>;
 template class ampc::AdaptiveMpc<4, 2, 2, 10, 3>;
+template class ampc::AdaptiveOffsetFreeMpc<4, 2, 2, 2, 10, 3>;
+
+// Simulation: the plant wrapper on Boost.Odeint's controlled stepper (a damped oscillator).
+namespace {
+struct NoExceptOscillator {
+  ampc::Vector<2> operator()(const ampc::Vector<2>& x, const ampc::Vector<1>& u,
+                             double /*t*/) const noexcept {
+    return ampc::Vector<2>(x(1), u(0) - x(0) - 0.1 * x(1));
+  }
+};
+}  // namespace
+template class ampc::sim::ZohPlant<2, 1, NoExceptOscillator>;
