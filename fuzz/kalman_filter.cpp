@@ -91,6 +91,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     u(0) = in.value();
     for (int i = 0; i < Ny; ++i) y(i) = in.value();
     const unsigned op = in.choice(3);
+    if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr) {
+      std::fprintf(stderr, "call %d: %s u = %.17g, y = (%.17g, %.17g)\n", k,
+                   op == 0   ? "predict"
+                   : op == 1 ? "update"
+                             : "step",
+                   u(0), y(0), y(1));
+    }
     Filter on_failure = filter;
     if (op == 2) (void)on_failure.predict(u);  // a failed step keeps a successful prediction
     const EstimationStatus status = ampc::fuzz::checked_call(filter, on_failure, [&](Filter& f) {
@@ -101,7 +108,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!filter.is_configured()) {
       require(status == EstimationStatus::NotConfigured, "unconfigured filter refuses");
     }
-    if (op == 1 && status == EstimationStatus::Success) {
+    if (op != 0 && status == EstimationStatus::Success) {  // update, or step (its update)
       // NIS may overflow to +Inf for an absurd measurement that the state still absorbs finitely
       // (reported, see docs/robustness.md); it is never NaN or negative.
       if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr)

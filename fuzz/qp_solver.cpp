@@ -9,10 +9,10 @@
 // resolve(), and compared with a cold solver.
 // Contract: the status is a named enum value; x, multipliers, objective and max_violation are
 // finite for every status; data with NaN gives NonFiniteInput; the failures without a point
-// (NotConfigured, NonFiniteInput, InvalidInput, NonConvex, NumericalIssue) return x = 0; Success means bounds and rows hold to the solver's tolerance,
-// small relative KKT residuals when H is reasonably conditioned, the reported objective, and
-// the same x as a cold solve (the optimum of a strictly convex QP is unique); solve() and
-// resolve() allocate nothing.
+// (NotConfigured, NonFiniteInput, InvalidInput, NonConvex, NumericalIssue) return x = 0; Success
+// means bounds and rows hold to the solver's tolerance, small relative KKT residuals when H is
+// reasonably conditioned, the reported objective, and the same x as a cold solve (the optimum of a
+// strictly convex QP is unique); solve() and resolve() allocate nothing.
 #include <ampc/qp/qp.hpp>
 
 #include <fuzz_input.hpp>
@@ -118,13 +118,15 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   require(r.iterations >= 0 && r.iterations <= settings.max_iterations, "iterations bounded");
   // H is validated first (solve() factorizes it before looking at the rest), so NaN elsewhere
   // may also be reported as NonConvex, or as InvalidInput when a bound has the wrong-sign
-  // infinity (bounds are checked before g and A).
+  // infinity (bounds are checked before g and A); a resolve() without a Hessian reads nothing
+  // (NotConfigured, which was InvalidInput before the statuses were split).
   if (p.H.array().isNaN().any()) {
-    require(r.status == QpStatus::NonFiniteInput, "NaN H: non-finite input");
+    require(r.status == QpStatus::NonFiniteInput || r.status == QpStatus::NotConfigured,
+            "NaN H: non-finite input");
   }
   if (has_nan(p)) {
     require(r.status == QpStatus::NonFiniteInput || r.status == QpStatus::InvalidInput ||
-                r.status == QpStatus::NonConvex,
+                r.status == QpStatus::NonConvex || r.status == QpStatus::NotConfigured,
             "NaN data is rejected");
   }
   if (r.status == QpStatus::NotConfigured || r.status == QpStatus::NonFiniteInput ||
@@ -153,9 +155,15 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   const ampc::Vector<Nc> ax = p.A * r.x;
   const ampc::Vector<Nc> ax_abs = p.A.cwiseAbs() * r.x.cwiseAbs();
   for (int i = 0; i < Nc; ++i) {
+    // An infinite side is no constraint. Its aᵀx may still evaluate to NaN here: a row of
+    // 2.1e291 and 2.7e276 at x ≈ ±1e141 gives −∞ + ∞ (regression_free_row_nan_product).
     const double slack = 4 * Nv * eps * p.A.row(i).template lpNorm<1>() * x_scale;
-    require(ax(i) >= p.lbA(i) - tol * (1 + std::abs(p.lbA(i))) - slack, "A x >= lbA");
-    require(ax(i) <= p.ubA(i) + tol * (1 + std::abs(p.ubA(i))) + slack, "A x <= ubA");
+    if (p.lbA(i) > -inf) {
+      require(ax(i) >= p.lbA(i) - tol * (1 + std::abs(p.lbA(i))) - slack, "A x >= lbA");
+    }
+    if (p.ubA(i) < inf) {
+      require(ax(i) <= p.ubA(i) + tol * (1 + std::abs(p.ubA(i))) + slack, "A x <= ubA");
+    }
   }
   const double objective = p.objective(r.x);
   require(

@@ -233,11 +233,37 @@ TEST_CASE("KalmanFilter: bad input gets a status and leaves the estimate unchang
   CHECK(kf.predict(u) == EstimationStatus::NumericalIssue);
   CHECK(kf.covariance().allFinite());
   CHECK(kf.state().allFinite());
-  CHECK(std::string(ampc::to_string(EstimationStatus::NonFiniteInput)) ==
-        "NonFiniteInput");
+  CHECK(std::string(ampc::to_string(EstimationStatus::NonFiniteInput)) == "NonFiniteInput");
   CHECK(std::string(ampc::to_string(ampc::KalmanGainMode::SteadyState)) == "SteadyState");
   CHECK(ampc::succeeded(EstimationStatus::Regularized));
   CHECK_FALSE(ampc::succeeded(EstimationStatus::NonFiniteInput));
+}
+
+// Found by fuzzing (regression_nis_overflow_nan, with denormal B, C, D, Q and R = 2.6e-231·I):
+// with a diagonal S, L⁻¹ν overflows in its first entry and the forward substitution's
+// 0·∞ made the second NaN, so an accepted update reported NIS = NaN. The true NIS is beyond
+// DBL_MAX: +∞, as for any absurd measurement the state absorbs finitely.
+TEST_CASE("KalmanFilter: an innovation whose NIS overflows gives NIS = +inf, never NaN") {
+  ampc::DiscreteStateSpace<2, 1, 2> model;
+  model.A.setIdentity();
+  model.B.setZero();
+  model.C.setIdentity();
+  model.D.setZero();
+  model.dt = 0.01;
+  const ampc::Matrix<2, 2> tiny = 1e-20 * ampc::Matrix<2, 2>::Identity();
+  ampc::KalmanFilter<2, 1, 2> kf;
+  REQUIRE(kf.configure(model, ampc::Matrix<2, 2>::Zero(), tiny) == EstimationStatus::Success);
+  REQUIRE(kf.reset(ampc::Vector<2>::Zero(), tiny) == EstimationStatus::Success);
+  // S = 2e-20·I, L = 1.4e-10·I: ν₀/l₀₀ = 1e300/1.4e-10 = ∞, then (0 − 0·∞)/l₁₁.
+  REQUIRE(kf.update(ampc::Vector<2>(1e300, 0.0), ampc::Vector<1>::Zero()) ==
+          EstimationStatus::Success);
+  CHECK(kf.nis() == std::numeric_limits<double>::infinity());
+  CHECK(kf.state()(0) == doctest::Approx(5e299));  // K = P S⁻¹ = I/2
+  CHECK(kf.state().allFinite());
+  CHECK(kf.covariance().allFinite());
+  // An ordinary measurement next gives an ordinary NIS again.
+  REQUIRE(kf.update(kf.state(), ampc::Vector<1>::Zero()) == EstimationStatus::Success);
+  CHECK(kf.nis() == 0.0);
 }
 
 TEST_CASE("KalmanFilter: the steady-state gain needs a detectable pair") {

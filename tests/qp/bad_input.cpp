@@ -5,6 +5,7 @@
 
 #include "qp_test_support.hpp"
 
+#include <cmath>
 #include <limits>
 #include <string_view>
 
@@ -40,10 +41,10 @@ static_assert(std::string_view(ampc::to_string(ampc::QpStatus::NumericalIssue)) 
               "NumericalIssue");
 
 TEST_CASE("bad input: every status has its own name") {
-  const ampc::QpStatus all[] = {
-      ampc::QpStatus::Success,        ampc::QpStatus::MaxIterations, ampc::QpStatus::Infeasible,
-      ampc::QpStatus::NonConvex,      ampc::QpStatus::NotConfigured, ampc::QpStatus::NonFiniteInput,
-      ampc::QpStatus::InvalidInput,   ampc::QpStatus::NumericalIssue};
+  const ampc::QpStatus all[] = {ampc::QpStatus::Success,       ampc::QpStatus::MaxIterations,
+                                ampc::QpStatus::Infeasible,    ampc::QpStatus::NonConvex,
+                                ampc::QpStatus::NotConfigured, ampc::QpStatus::NonFiniteInput,
+                                ampc::QpStatus::InvalidInput,  ampc::QpStatus::NumericalIssue};
   for (const auto a : all) {
     for (const auto b : all) {
       CHECK((a == b) == (std::string_view(ampc::to_string(a)) == ampc::to_string(b)));
@@ -313,4 +314,52 @@ TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue,
   REQUIRE(ok.status == ampc::QpStatus::Success);
   CHECK(ok.x(0) == doctest::Approx(1.0));
   CHECK(ok.x(1) == doctest::Approx(1.0));
+}
+
+// Found by fuzzing (regression_free_row_nan_product): a row of 2.1e291 and 2.7e276 at x ≈ ±1e141
+// evaluates to −∞ + ∞ = NaN. Against a free row that is harmless (Success); against a finite
+// side it hid the row from the iteration's scores and from max_violation, and the result was
+// Success with the side violated. Success is now certified on every side, NaN failing.
+TEST_CASE("bad input: a row value of inf - inf is NumericalIssue against a finite side") {
+  const double inf = ampc::infinity<double>;
+  ampc::QpProblem<2, 1> p;
+  p.H.setIdentity();
+  p.g.setZero();
+  p.A << 1e300, 1e300;  // at x = (1e10, −1e10): 1e310 − 1e310 = ∞ − ∞ (exactly 0)
+  p.lb << 1e10, -1e10;
+  p.ub = p.lb;
+  p.lbA << 1.0;  // so the exact row value 0 violates it
+  p.ubA << inf;
+  ampc::ActiveSetSolver<2, 1> solver;
+  const auto& r = solver.solve(p);
+  CHECK(r.status == ampc::QpStatus::NumericalIssue);
+  check_failure_point(r);
+  p.lbA << -inf;  // a free row: no constraint, whatever its value evaluates to
+  const auto& free_row = solver.solve(p);
+  REQUIRE(free_row.status == ampc::QpStatus::Success);
+  CHECK(free_row.x(0) == 1e10);
+  CHECK(free_row.x(1) == -1e10);
+  CHECK(free_row.max_violation == 0.0);
+}
+
+// The shape of defect 14 (found through EstimateProjection): a row whose norm overflows
+// (1e300, DBL_MAX, DBL_MAX) scores every violation as 0 and hid the violated zero row beside it;
+// the solver returned Success with max_violation = 1.06. The certificate of every side catches it.
+TEST_CASE("bad input: a row norm that overflows never gives Success with a violated side") {
+  const double inf = ampc::infinity<double>;
+  const double big = std::numeric_limits<double>::max();
+  ampc::QpProblem<3, 3> p;
+  p.H.setIdentity();
+  p.g.setZero();
+  p.A << 1e300, big, big,  //
+      0, 0, 0,             // 0 ≤ −1.06: an empty set
+      1, 1, 1;
+  p.lbA.setConstant(-inf);
+  p.ubA << big, -1.06, 1;
+  p.lb.setConstant(-inf);
+  p.ub.setConstant(inf);
+  ampc::ActiveSetSolver<3, 3> solver;
+  const auto& r = solver.solve(p);
+  CHECK(r.status != ampc::QpStatus::Success);
+  CHECK(std::isfinite(r.max_violation));
 }

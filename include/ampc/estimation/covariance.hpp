@@ -68,6 +68,19 @@ template <int N, typename Scalar>
   return ampc::is_positive_semidefinite(p, Scalar(10) * covariance_tolerance<Scalar, N>());
 }
 
+/// Normalized innovation squared \f$\nu^T S^{-1}\nu = \|L^{-1}\nu\|^2\f$ from the Cholesky
+/// factor of S; never NaN. Once an entry of \f$w = L^{-1}\nu\f$ overflows, the forward
+/// substitution can go on to 0·∞ or ∞ − ∞ (a diagonal S: P = R = 1e-20·I and ν = (1e300, 0)
+/// give w₀ = 7e309 = ∞, then w₁ = (0 − 0·∞)/l₁₁ = NaN). The true NIS is then beyond the range
+/// anyway: an overflow in row i needs wᵢ, or some |l_ik·w_k| (with |l_ik| ≤ √S_ii ≤ √DBL_MAX),
+/// of order DBL_MAX/N, so w_k² is of order DBL_MAX/N². So +∞.
+template <int N, typename Scalar>
+[[nodiscard]] Scalar normalized_innovation_squared(const Cholesky<N, Scalar>& s_llt,
+                                                   const Vector<N, Scalar>& nu) noexcept {
+  const Scalar nis = s_llt.solve_lower(nu).squaredNorm();
+  return nis == nis ? nis : std::numeric_limits<Scalar>::infinity();
+}
+
 /// Stores an initial estimate for a filter's `reset`: x0 finite and P0 symmetric positive
 /// definite, else nothing changes.
 /// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite

@@ -248,8 +248,8 @@ class KalmanFilter {
     innovation_ = nu;
     s_ = s;
     gain_ = k;
-    // NIS = νᵀ S⁻¹ ν = ‖L⁻¹ν‖² with S = L Lᵀ.
-    nis_ = llt.solve_lower(nu).squaredNorm();
+    // NIS = νᵀ S⁻¹ ν = ‖L⁻¹ν‖² with S = L Lᵀ; +∞ (not NaN) when L⁻¹ν overflows.
+    nis_ = detail::normalized_innovation_squared(llt, nu);
   }
 
   struct SteadyState {

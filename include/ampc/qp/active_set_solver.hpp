@@ -458,14 +458,40 @@ class ActiveSetSolver {
     return best;
   }
 
-  /// Largest violation of any side at x_ (0 when feasible), for the result.
-  [[nodiscard]] Scalar max_violation(const Problem& p) noexcept {
+  /// Every side at x_ (A x_ recomputed): the largest violation, for the result (0 when feasible),
+  /// and whether each side holds to the primal tolerance plus the round-off of aᵀx at a computed
+  /// x, 4·Nv·ε·‖a‖₁‖x‖∞ — the certificate a Success result needs. The iteration's scaled scores
+  /// cannot give it on their own: a row whose norm overflows scores every violation as 0, and a
+  /// NaN score may hide the other rows from maxCoeff (defects 14 and 16 in docs/robustness.md).
+  struct SideCheck {
+    Scalar max_violation = Scalar(0);
+    bool holds = true;
+  };
+  [[nodiscard]] SideCheck check_sides(const Problem& p) noexcept {
     detail::multiply(p.A, x_, ax_);
-    Scalar worst = std::max((p.lb - x_).maxCoeff(), (x_ - p.ub).maxCoeff());
-    if constexpr (Nc > 0) {
-      worst = std::max(worst, std::max((p.lbA - ax_).maxCoeff(), (ax_ - p.ubA).maxCoeff()));
-    }
-    return std::max(worst, Scalar(0));
+    const Scalar roundoff = Scalar(4 * Nv) * std::numeric_limits<Scalar>::epsilon() *
+                            x_.template lpNorm<Eigen::Infinity>();
+    SideCheck check;
+    // An infinite side holds for every value, even ±∞ or NaN from an aᵀx whose products overflow
+    // with opposite signs (2.1e291·(−3e125) + 2.7e276·1.1e141 = −∞ + ∞): its true value is
+    // finite. A finite side cannot be checked against NaN, which counts as violated by ∞.
+    const auto side = [&](Scalar value, Scalar lo, Scalar hi, Scalar abs_sum) {
+      const Scalar slack = roundoff * abs_sum;
+      const bool comparable = value == value;
+      if (lo > -infinity<Scalar>) {
+        check.max_violation =
+            std::max(check.max_violation, comparable ? lo - value : infinity<Scalar>);
+        check.holds = check.holds && value >= lo - tolerance_for(lo) - slack;  // false for NaN
+      }
+      if (hi < infinity<Scalar>) {
+        check.max_violation =
+            std::max(check.max_violation, comparable ? value - hi : infinity<Scalar>);
+        check.holds = check.holds && value <= hi + tolerance_for(hi) + slack;
+      }
+    };
+    for (int i = 0; i < Nv; ++i) side(x_(i), p.lb(i), p.ub(i), Scalar(1));
+    for (int r = 0; r < Nc; ++r) side(ax_(r), p.lbA(r), p.ubA(r), normal_abs_sum(Nv + r));
+    return check;
   }
 
   /// One Goldfarb–Idnani major iteration: moves x and the multipliers along the primal/dual
@@ -577,27 +603,15 @@ class ActiveSetSolver {
     return result_;
   }
 
-  /// Members are never re-tested by most_violated (they hold by construction). With badly
-  /// scaled data round-off can still break one, so a Success result re-checks them: each side
-  /// holds to the primal tolerance plus the round-off of aᵀx at a computed x, 4·Nv·ε·‖a‖₁‖x‖∞.
-  [[nodiscard]] bool working_set_holds(const Problem& p) const noexcept {
-    const Scalar roundoff = Scalar(4 * Nv) * std::numeric_limits<Scalar>::epsilon() *
-                            x_.template lpNorm<Eigen::Infinity>();
-    for (int j = 0; j < working_set_size_; ++j) {
-      const Member& m = members_[j];
-      const Scalar b = side_bound(p, m.id, m.sign);
-      const Scalar value = m.sign * row_value(m.id, x_);
-      if (!(value >= b - tolerance_for(b) - roundoff * normal_abs_sum(m.id))) return false;
-    }
-    return true;
-  }
-
   /// Fills the result from x_, the working set and its multipliers. Keeps the working set for the
   /// next warm start only after success.
   [[nodiscard]] const Result& finish(QpStatus status, const Problem& p) noexcept {
     // A numerical failure of the iteration (a non-finite step) leaves no meaningful point.
     if (status == QpStatus::NumericalIssue) return fail(status);
-    if (status == QpStatus::Success && !working_set_holds(p)) return fail(QpStatus::NumericalIssue);
+    // Members are never re-tested by most_violated, and badly scaled data can hide a non-member
+    // from it, so Success is certified on every side; a point that fails is not a solution.
+    const SideCheck sides = check_sides(p);
+    if (status == QpStatus::Success && !sides.holds) return fail(QpStatus::NumericalIssue);
     result_.status = status;
     result_.x = x_;
     result_.bound_multipliers.setZero();
@@ -621,7 +635,7 @@ class ActiveSetSolver {
     } else {
       clear_working_set();
     }
-    result_.max_violation = max_violation(p);
+    result_.max_violation = sides.max_violation;
     const bool finite = result_.x.allFinite() && result_.bound_multipliers.allFinite() &&
                         result_.constraint_multipliers.allFinite() &&
                         std::isfinite(result_.objective) && std::isfinite(result_.max_violation);
