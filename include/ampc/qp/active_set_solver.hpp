@@ -115,8 +115,9 @@ class ActiveSetSolver {
   /// @ref solve (`problem.H` is ignored), warm-started from the previous working set.
   /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings or
   ///         lb = +∞ / ub = −∞; NonFiniteInput when g, A or a bound holds NaN/Inf;
-  ///         NumericalIssue when finite data overflow (−H⁻¹g, A x₀); Infeasible for crossed
-  ///         bounds or an empty feasible set; otherwise Success or MaxIterations.
+  ///         NumericalIssue when finite data overflow (−H⁻¹g, A x₀, the iteration) or the final
+  ///         point cannot be certified on every finite side (a row value of ∞ − ∞); Infeasible
+  ///         for crossed bounds or an empty feasible set; otherwise Success or MaxIterations.
   [[nodiscard]] const Result& resolve(const Problem& problem) noexcept {
     iterations_ = 0;
     if (!has_hessian_) return fail(QpStatus::NotConfigured);
