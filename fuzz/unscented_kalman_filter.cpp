@@ -145,9 +145,8 @@ void check_projection(FuzzInput& in, Filter& filter) {
           "set_state takes a finite estimate");
   State bad = projected;
   bad(in.choice(Nx)) = std::numeric_limits<double>::quiet_NaN();
-  require(
-      filter.set_state(bad) == EstimationStatus::NonFiniteInput && filter.state() == projected,
-      "set_state refuses a NaN estimate and changes nothing");
+  require(filter.set_state(bad) == EstimationStatus::NonFiniteInput && filter.state() == projected,
+          "set_state refuses a NaN estimate and changes nothing");
 }
 
 }  // namespace

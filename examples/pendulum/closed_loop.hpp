@@ -53,7 +53,7 @@ struct ControlDecision {
   ampc::QpStatus qp_status = ampc::QpStatus::Success;
   /// The estimator's: the filter step's status, or the projection's when that failed.
   ampc::EstimationStatus estimator_status = ampc::EstimationStatus::Success;
-  bool has_parameters = false;    ///< θ̂ below is meaningful (adaptive MPC)
+  bool has_parameters = false;  ///< θ̂ below is meaningful (adaptive MPC)
   ampc::Vector<6> parameters = ampc::Vector<6>::Zero();  ///< θ̂₁ … θ̂₆ (eq. 10)
   bool has_disturbance = false;  ///< d̂ below is meaningful (MPC with disturbance rejection)
   Vector2 disturbance = Vector2::Zero();  ///< d̂ (eq. 13)

@@ -13,8 +13,8 @@ namespace ampc {
 /// Outcome of `PidController::configure` and `PidController::update` (codes shared with the
 /// other modules: see <ampc/core/status.hpp>).
 enum class PidStatus {
-  Success,               ///< configured / output computed within the limits
-  Saturated,             ///< output computed and clipped to the limits in at least one channel
+  Success,         ///< configured / output computed within the limits
+  Saturated,       ///< output computed and clipped to the limits in at least one channel
   NonFiniteInput,  ///< set-point or measurement held NaN/Inf: the previous output is kept
   InvalidInput,    ///< configure: gains, filter times, limits or dt invalid (nothing changed)
   NotConfigured,   ///< update before a successful configure: the previous output is kept

@@ -12,8 +12,9 @@
 /// | `Success` | the call did what it says |
 /// | `NotConfigured` | a per-sample call before a successful setup; nothing changed |
 /// | `NonFiniteInput` | an argument held NaN/Inf; the call was rejected |
-/// | `InvalidInput` | a finite argument outside the call's contract (an asymmetric matrix, bad settings, crossed signs of infinity) |
-/// | `NumericalIssue` | valid arguments, but the result would have been non-finite (overflow, an ill-conditioned factorization); nothing changed |
+/// | `InvalidInput` | a finite argument outside the call's contract (an asymmetric matrix, bad
+/// settings, crossed signs of infinity) | | `NumericalIssue` | valid arguments, but the result
+/// would have been non-finite (overflow, an ill-conditioned factorization); nothing changed |
 ///
 /// The other codes are module-specific (QP `Infeasible`, MPC `InvalidWeights`, ...). Every enum
 /// has `to_string` and `succeeded`; `succeeded` is `s == Success` except for the two enums with
@@ -30,7 +31,9 @@ namespace ampc {
 /// |---|---|---|
 /// | `E::Success` | `E` | the successful outcome |
 template <typename E>
-concept StatusCode = std::is_enum_v<E> && requires { E::Success; };
+concept StatusCode = std::is_enum_v<E> && requires {
+  E::Success;
+};
 
 /// True when @p s is the successful outcome of its module (overloaded for the enums with a
 /// second successful code).

@@ -10,15 +10,15 @@ namespace ampc {
 /// Outcome of a filter call. Per-sample calls (`predict`, `update`, `step`) that do not succeed
 /// leave the estimate and its covariance exactly as they were, so the output stays finite.
 enum class EstimationStatus {
-  Success,               ///< the call did what it says
-  Regularized,           ///< succeeded, but a covariance needed diagonal jitter before its Cholesky
-                         ///< factorization (UKF sigma points); see `succeeded`
-  NotConfigured,         ///< `configure` has not succeeded yet; nothing was changed
-  NonFiniteInput,        ///< an argument (u, y, x0, P0, ẑ) held NaN/Inf; the call was rejected
+  Success,         ///< the call did what it says
+  Regularized,     ///< succeeded, but a covariance needed diagonal jitter before its Cholesky
+                   ///< factorization (UKF sigma points); see `succeeded`
+  NotConfigured,   ///< `configure` has not succeeded yet; nothing was changed
+  NonFiniteInput,  ///< an argument (u, y, x0, P0, ẑ) held NaN/Inf; the call was rejected
   InnovationNotPositiveDefinite,  ///< the innovation covariance S was not SPD; update skipped
   CovarianceNotPositiveDefinite,  ///< a state covariance was not SPD (initial P, or a UKF P
                                   ///< that stayed non-factorizable after jitter); call rejected
-  NumericalIssue,   ///< the result would have been non-finite (overflow, or a model callable
+  NumericalIssue,     ///< the result would have been non-finite (overflow, or a model callable
                       ///< returned NaN/Inf); the call was rejected
   InvalidModel,       ///< setup: model matrices non-finite or dt not finite and positive
   InvalidCovariance,  ///< setup: Q not finite symmetric positive semidefinite, or R not finite

@@ -249,11 +249,11 @@ template <int Ny, typename Scalar>
     const DiscreteStateSpace<4, 2, Ny, Scalar>& nominal) noexcept {
   using Target = ParameterEntry::Target;
   constexpr std::array<ParameterEntry, 6> eq10{{{Target::A, 2, 0},
-                                               {Target::A, 3, 1},
-                                               {Target::A, 2, 2},
-                                               {Target::A, 3, 3},
-                                               {Target::B, 2, 0},
-                                               {Target::B, 3, 1}}};
+                                                {Target::A, 3, 1},
+                                                {Target::A, 2, 2},
+                                                {Target::A, 3, 3},
+                                                {Target::B, 2, 0},
+                                                {Target::B, 3, 1}}};
   return make_entrywise_parameter_model(nominal, eq10).value;  // every entry is inside A, B
 }
 

@@ -190,7 +190,7 @@ class UnscentedKalmanFilter {
     innovation_ = nu;
     s_ = s;
     gain_ = k;
-    nis_ = llt.solve_lower(nu).squaredNorm();
+    nis_ = detail::normalized_innovation_squared(llt, nu);
     return drawn;
   }
 

@@ -35,6 +35,7 @@ class AdaptiveMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   using Base = CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc>;
 
  public:
+  using Base::Base;
   using typename Base::InputMatrix;
   using typename Base::InputVector;
   using typename Base::Model;
@@ -43,7 +44,6 @@ class AdaptiveMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   using typename Base::StateMatrix;
   using typename Base::StateVector;
   using typename Base::Tuning;
-  using Base::Base;
 
   /// Validates the tuning and builds the prediction and H for the nominal model (θ = 0).
   /// @param model  nominal model of eq. 4–5; its C and D are used by every step (eq. 9)

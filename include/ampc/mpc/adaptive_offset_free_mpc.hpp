@@ -27,6 +27,7 @@ class AdaptiveOffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, 
 
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
+  using Base::Base;
   using typename Base::DisturbanceMatrix;
   using typename Base::DisturbanceVector;
   using typename Base::InputMatrix;
@@ -37,7 +38,6 @@ class AdaptiveOffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, 
   using typename Base::StateMatrix;
   using typename Base::StateVector;
   using typename Base::Tuning;
-  using Base::Base;
 
   /// Validates the tuning and builds the prediction (with Ξ) and H for the nominal model.
   /// @param model  nominal model; its C and D are used by every step

@@ -9,8 +9,8 @@
 #include <ampc/core/model_status.hpp>
 #include <ampc/core/state_space.hpp>
 #include <ampc/core/types.hpp>
-#include <ampc/mpc/condensing.hpp>
 #include <ampc/mpc/condensed_mpc.hpp>
+#include <ampc/mpc/condensing.hpp>
 #include <ampc/mpc/mpc_result.hpp>
 #include <ampc/mpc/prediction.hpp>
 #include <ampc/mpc/tuning.hpp>

@@ -66,8 +66,8 @@ class CondensedMpc {
   using Solver = ActiveSetSolver<num_variables, num_constraints, Scalar>;
   using Result = MpcResult<Nu, Ny, P, M, Scalar>;
   /// The tuning: MpcTuning, or SoftLimitedMpcTuning (with the soft output limits) when Pc > 0.
-  using Tuning = std::conditional_t<(Pc > 0), SoftLimitedMpcTuning<Nu, Ny, Scalar>,
-                                    MpcTuning<Nu, Ny, Scalar>>;
+  using Tuning =
+      std::conditional_t<(Pc > 0), SoftLimitedMpcTuning<Nu, Ny, Scalar>, MpcTuning<Nu, Ny, Scalar>>;
   using Model = DiscreteStateSpace<Nx, Nu, Ny, Scalar>;
   using StateVector = Vector<Nx, Scalar>;
   using InputVector = Vector<Nu, Scalar>;

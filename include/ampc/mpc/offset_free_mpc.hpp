@@ -29,6 +29,7 @@ class OffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
 
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
+  using Base::Base;
   using typename Base::DisturbanceMatrix;
   using typename Base::DisturbanceVector;
   using typename Base::InputVector;
@@ -37,7 +38,6 @@ class OffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
   using typename Base::Result;
   using typename Base::StateVector;
   using typename Base::Tuning;
-  using Base::Base;
 
   /// Validates the tuning, builds Ψ, Γ, Θ, Ξ and H, and factorizes H.
   /// @param model  discrete model of eq. 13–14 without the disturbance term

@@ -21,7 +21,8 @@ namespace ampc {
 ///   the objective subject to the constraints of the final working set held as equalities (the
 ///   unconstrained minimizer \f$-H^{-1}g\f$ when crossed bounds are found before iterating). It
 ///   satisfies the working-set constraints but may violate others: see `max_violation`.
-/// - `NotConfigured`, `NonFiniteInput`, `InvalidInput`, `NonConvex`, `NumericalIssue`: x = 0, multipliers 0, objective 0 (for the
+/// - `NotConfigured`, `NonFiniteInput`, `InvalidInput`, `NonConvex`, `NumericalIssue`: x = 0,
+/// multipliers 0, objective 0 (for the
 ///   Δu formulation of the MPC, x = 0 means "keep the previous input").
 template <int Nv, int Nc, typename Scalar = double>
 struct QpResult {

@@ -28,8 +28,7 @@ int main() {
 
   // A zero-order hold keeps the DC gain: C (I − A_d)⁻¹ B_d must equal G(0) = 1.
   const ampc::Matrix<2, 2> identity = ampc::Matrix<2, 2>::Identity();
-  const double dc_gain =
-      (model.value.C * (identity - model.value.A).inverse() * model.value.B)(0);
+  const double dc_gain = (model.value.C * (identity - model.value.A).inverse() * model.value.B)(0);
   if (std::abs(dc_gain - 1.0) > 1e-12) return fail("DC gain of the discrete model");
 
   ampc::KalmanFilter<2, 1, 1> filter;
