@@ -3,7 +3,7 @@
 /// Matrix exponential of a small fixed-size matrix by scaling and squaring with a diagonal Padé
 /// approximant (Higham, "The scaling and squaring method for the matrix exponential
 /// revisited", SIAM J. Matrix Anal. Appl. 26(4), 2005), for the exact ZOH discretization.
-/// Unblocked loops and coefficient-based products for the same reason as @ref ampc::Cholesky:
+/// Unblocked loops and coefficient-based products for the same reason as ampc::Cholesky:
 /// Eigen's MatrixFunctions module instantiates its blocked LU and general matrix-product
 /// kernels, which made one `discretize_zoh` cost more compile time than the MPC it feeds
 /// (≈ 6.5 s of GCC -O2 CPU per size); this one is allocation-free as well.
@@ -62,6 +62,7 @@ template <int N, typename Scalar>
 
 /// \f$e^{A}\f$ for a finite N×N @p a: the smallest Padé degree whose bound covers ‖A‖₁, or
 /// degree 13 (7 in float) after scaling A by \f$2^{-s}\f$, then s squarings.
+/// @param a the N×N matrix A
 /// @param[out] result \f$e^{A}\f$; left unspecified on failure
 /// @return false when @p a holds NaN/Inf, the denominator of the approximant is singular, or
 ///         the result overflows

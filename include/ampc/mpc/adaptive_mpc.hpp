@@ -35,15 +35,15 @@ class AdaptiveMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   using Base = CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc>;
 
  public:
-  using Base::Base;
-  using typename Base::InputMatrix;
-  using typename Base::InputVector;
-  using typename Base::Model;
-  using typename Base::OutputSequence;
-  using typename Base::Result;
-  using typename Base::StateMatrix;
-  using typename Base::StateVector;
-  using typename Base::Tuning;
+  using Base::Base;                     ///< default or given QP settings; not configured
+  using typename Base::InputMatrix;     ///< B, Nx×Nu
+  using typename Base::InputVector;     ///< u, Nu
+  using typename Base::Model;           ///< the discrete model of configure (eq. 4–5)
+  using typename Base::OutputSequence;  ///< Y_d and the predicted outputs, Ny·P
+  using typename Base::Result;          ///< what a step returns
+  using typename Base::StateMatrix;     ///< A, Nx×Nx
+  using typename Base::StateVector;     ///< x, Nx
+  using typename Base::Tuning;          ///< MpcTuning, or SoftLimitedMpcTuning when Pc > 0
 
   /// Validates the tuning and builds the prediction and H for the nominal model (θ = 0).
   /// @param model  nominal model of eq. 4–5; its C and D are used by every step (eq. 9)

@@ -51,35 +51,42 @@ class CondensedMpc {
   static_assert(Pc >= 0 && Pc <= P, "MPC: the constraint horizon Pc must be in [0, P]");
 
  public:
-  using PredictionType = Prediction<Nx, Nu, Ny, Nd, P, M, Scalar>;
-  static constexpr int num_states = Nx;
-  static constexpr int num_inputs = Nu;
-  static constexpr int num_outputs = Ny;
-  static constexpr int prediction_horizon = P;
-  static constexpr int control_horizon = M;
-  static constexpr int constraint_horizon = Pc;
-  static constexpr int num_moves = Nu * M;
-  static constexpr int num_variables = num_moves + (Pc > 0 ? 1 : 0);
-  static constexpr int num_constraints = num_moves + 2 * Pc * Ny;
-  using scalar_type = Scalar;
-  using Problem = QpProblem<num_variables, num_constraints, Scalar>;
-  using Solver = ActiveSetSolver<num_variables, num_constraints, Scalar>;
-  using Result = MpcResult<Nu, Ny, P, M, Scalar>;
+  using PredictionType =
+      Prediction<Nx, Nu, Ny, Nd, P, M, Scalar>;  ///< Ψ, Γ, Θ, Ξ of the condensed prediction
+  static constexpr int num_states = Nx;          ///< Nx
+  static constexpr int num_inputs = Nu;          ///< Nu
+  static constexpr int num_outputs = Ny;         ///< Ny
+  static constexpr int prediction_horizon = P;   ///< P
+  static constexpr int control_horizon = M;      ///< M
+  static constexpr int constraint_horizon = Pc;  ///< Pc
+  static constexpr int num_moves = Nu * M;       ///< Nu·M, the moves ΔU
+  static constexpr int num_variables =
+      num_moves + (Pc > 0 ? 1 : 0);  ///< QP variables: ΔU and the slack when Pc > 0
+  static constexpr int num_constraints =
+      num_moves + 2 * Pc * Ny;  ///< QP rows: Nu·M input rows and 2·Pc·Ny soft output rows
+  using scalar_type = Scalar;   ///< floating-point type
+  using Problem =
+      QpProblem<num_variables, num_constraints, Scalar>;  ///< the QP (layout on this class)
+  using Solver =
+      ActiveSetSolver<num_variables, num_constraints, Scalar>;  ///< the bundled QP solver
+  using Result = MpcResult<Nu, Ny, P, M, Scalar>;               ///< what a step returns
   /// The tuning: MpcTuning, or SoftLimitedMpcTuning (with the soft output limits) when Pc > 0.
   using Tuning =
       std::conditional_t<(Pc > 0), SoftLimitedMpcTuning<Nu, Ny, Scalar>, MpcTuning<Nu, Ny, Scalar>>;
-  using Model = DiscreteStateSpace<Nx, Nu, Ny, Scalar>;
-  using StateVector = Vector<Nx, Scalar>;
-  using InputVector = Vector<Nu, Scalar>;
-  using OutputVector = Vector<Ny, Scalar>;
-  using DisturbanceVector = Vector<Nd, Scalar>;
-  using MoveVector = Vector<num_moves, Scalar>;
-  using OutputSequence = Vector<Ny * P, Scalar>;
-  using StateMatrix = Matrix<Nx, Nx, Scalar>;
-  using InputMatrix = Matrix<Nx, Nu, Scalar>;
-  using DisturbanceMatrix = Matrix<Nx, Nd, Scalar>;
-  using HessianMatrix = Matrix<num_moves, num_moves, Scalar>;
-  using ValidityPolicy = ModelValidityPolicy<Nx, Nu, Scalar>;
+  using Model =
+      DiscreteStateSpace<Nx, Nu, Ny, Scalar>;     ///< the discrete model of configure (eq. 4–5)
+  using StateVector = Vector<Nx, Scalar>;         ///< x, Nx
+  using InputVector = Vector<Nu, Scalar>;         ///< u, Nu
+  using OutputVector = Vector<Ny, Scalar>;        ///< y, Ny
+  using DisturbanceVector = Vector<Nd, Scalar>;   ///< d, Nd
+  using MoveVector = Vector<num_moves, Scalar>;   ///< ΔU, Nu·M
+  using OutputSequence = Vector<Ny * P, Scalar>;  ///< Y_d and the predicted outputs, Ny·P
+  using StateMatrix = Matrix<Nx, Nx, Scalar>;     ///< A, Nx×Nx
+  using InputMatrix = Matrix<Nx, Nu, Scalar>;     ///< B, Nx×Nu
+  using DisturbanceMatrix = Matrix<Nx, Nd, Scalar>;            ///< E, Nx×Nd
+  using HessianMatrix = Matrix<num_moves, num_moves, Scalar>;  ///< H, Nu·M × Nu·M
+  using ValidityPolicy =
+      ModelValidityPolicy<Nx, Nu, Scalar>;  ///< which adapted models the adaptive steps accept
 
   /// Default QP settings; not configured (step returns the safe input with NotConfigured).
   CondensedMpc() noexcept = default;

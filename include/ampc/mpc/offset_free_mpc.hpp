@@ -29,15 +29,15 @@ class OffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
 
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
-  using Base::Base;
-  using typename Base::DisturbanceMatrix;
-  using typename Base::DisturbanceVector;
-  using typename Base::InputVector;
-  using typename Base::Model;
-  using typename Base::OutputSequence;
-  using typename Base::Result;
-  using typename Base::StateVector;
-  using typename Base::Tuning;
+  using Base::Base;                            ///< default or given QP settings; not configured
+  using typename Base::DisturbanceMatrix;      ///< E, Nx×Nd
+  using typename Base::DisturbanceVector;      ///< d, Nd
+  using typename Base::InputVector;            ///< u, Nu
+  using typename Base::Model;                  ///< the discrete model of configure (eq. 4–5)
+  using typename Base::OutputSequence;         ///< Y_d and the predicted outputs, Ny·P
+  using typename Base::Result;                 ///< what a step returns
+  using typename Base::StateVector;            ///< x, Nx
+  using typename Base::Tuning;                 ///< MpcTuning, or SoftLimitedMpcTuning when Pc > 0
 
   /// Validates the tuning, builds Ψ, Γ, Θ, Ξ and H, and factorizes H.
   /// @param model  discrete model of eq. 13–14 without the disturbance term
