@@ -40,6 +40,10 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
   set_tests_properties(${module} PROPERTIES TIMEOUT 600)
 endforeach()
 
+# Every relative link of README.md and docs/ resolves.
+add_test(NAME docs_links COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.cmake)
+
 if(NOT AMPC_BUILD_PACKAGING_CHECKS)
   return()
 endif()

@@ -1,0 +1,33 @@
+# Every relative link of README.md and docs/*.md resolves to a file of the repository
+# (`cmake -DSOURCE_DIR=<repo> -P check_links.cmake`). Web links and in-page anchors are not
+# checked; a link's own anchor (file.md#section) is dropped before the check.
+file(GLOB pages ${SOURCE_DIR}/README.md ${SOURCE_DIR}/docs/*.md)
+set(broken "")
+set(checked 0)
+foreach(page IN LISTS pages)
+  file(READ ${page} text)
+  # Brackets and semicolons are special in CMake lists: neutralize them first.
+  string(REPLACE "[" "{LB}" text "${text}")
+  string(REPLACE "]" "{RB}" text "${text}")
+  string(REPLACE ";" "," text "${text}")
+  get_filename_component(page_dir ${page} DIRECTORY)
+  # Markdown links and images: ](target) with no space in the target.
+  string(REGEX MATCHALL "{RB}\\([^) \t\n]+\\)" links "${text}")
+  foreach(link IN LISTS links)
+    string(REGEX REPLACE "^{RB}\\(([^)]*)\\)$" "\\1" target "${link}")
+    if(target MATCHES "^(https?|mailto):" OR target MATCHES "^#")
+      continue()
+    endif()
+    string(REGEX REPLACE "#.*$" "" path "${target}")
+    math(EXPR checked "${checked} + 1")
+    if(NOT EXISTS ${page_dir}/${path})
+      file(RELATIVE_PATH shown ${SOURCE_DIR} ${page})
+      list(APPEND broken "${shown}: ${target}")
+    endif()
+  endforeach()
+endforeach()
+if(broken)
+  list(JOIN broken "\n  " lines)
+  message(FATAL_ERROR "broken relative links:\n  ${lines}")
+endif()
+message(STATUS "${checked} relative links resolve")
