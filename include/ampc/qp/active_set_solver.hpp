@@ -207,15 +207,6 @@ class ActiveSetSolver {
     }
     return x(id);
   }
-  /// ‖a‖₁ of a side's normal (1 for a bound): times ε‖x‖∞ it scales the round-off in aᵀx at a
-  /// computed x, whose every entry carries an error of order ε‖x‖∞ (a huge coefficient meeting
-  /// a tiny entry of x still turns that error into a large aᵀx residual).
-  [[nodiscard]] Scalar normal_abs_sum(int id) const noexcept {
-    if constexpr (Nc > 0) {
-      if (id >= Nv) return At_.col(id - Nv).template lpNorm<1>();
-    }
-    return Scalar(1);
-  }
   [[nodiscard]] Scalar normal_norm(int id) const noexcept {
     if constexpr (Nc > 0) {
       if (id >= Nv) return row_norm_(id - Nv);
@@ -303,6 +294,7 @@ class ActiveSetSolver {
       for (int r = 0; r < Nc; ++r) {
         row_norm_(r) = At_.col(r).stableNorm();  // no overflow of the squares for huge rows
         inv_row_norm_(r) = row_norm_(r) > Scalar(0) ? Scalar(1) / row_norm_(r) : Scalar(1);
+        row_abs_sum_(r) = At_.col(r).template lpNorm<1>();
       }
     }
     rows_cached_ = true;
@@ -491,7 +483,7 @@ class ActiveSetSolver {
       }
     };
     for (int i = 0; i < Nv; ++i) side(x_(i), p.lb(i), p.ub(i), Scalar(1));
-    for (int r = 0; r < Nc; ++r) side(ax_(r), p.lbA(r), p.ubA(r), normal_abs_sum(Nv + r));
+    for (int r = 0; r < Nc; ++r) side(ax_(r), p.lbA(r), p.ubA(r), row_abs_sum_(r));
     return check;
   }
 
@@ -667,6 +659,11 @@ class ActiveSetSolver {
   Matrix<Nc, Nv, Scalar> A_ = Matrix<Nc, Nv, Scalar>::Zero();
   Matrix<Nv, Nc, Scalar> At_ = Matrix<Nv, Nc, Scalar>::Zero();
   Vector<Nc, Scalar> row_norm_ = Vector<Nc, Scalar>::Zero();
+  // ‖a‖₁ of each row: times ε‖x‖∞ it scales the round-off in aᵀx at a computed x, whose every
+  // entry carries an error of order ε‖x‖∞ (a huge coefficient meeting a tiny entry of x still
+  // turns that error into a large aᵀx residual). Kept with A: the result check reads it for
+  // every row of every constrained solve.
+  Vector<Nc, Scalar> row_abs_sum_ = Vector<Nc, Scalar>::Zero();
   Vector<Nc, Scalar> inv_row_norm_ = Vector<Nc, Scalar>::Zero();  // 1/‖a‖ (1 for a zero row)
   Vector<Nc, Scalar> lbA_tol_ = Vector<Nc, Scalar>::Zero();  // sides moved out by the tolerance
   Vector<Nc, Scalar> ubA_tol_ = Vector<Nc, Scalar>::Zero();
