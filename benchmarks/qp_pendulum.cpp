@@ -9,6 +9,8 @@
 //   cold      reset() before every resolve(): fast path + cold dual method (no warm start)
 //   refactor  solve(): factorizes H every QP (the adaptive MPC case) and still warm-starts
 //   floor     x = −H⁻¹g with a precomputed H⁻¹: the unconstrained lower bound
+//   llt       Eigen::LLT of H and its solve for −g every QP: the machine's unit, so that runs on
+//             different (or differently loaded) machines compare as ratios to it
 
 #include "qp_pendulum_sequences.hpp"
 
@@ -55,7 +57,7 @@ double quantile(std::vector<double> v, double q) {
   return v[index];
 }
 
-enum class Mode { Warm, Cold, Refactor, Floor };
+enum class Mode { Warm, Cold, Refactor, Floor, Llt };
 
 void pendulum_sequence(benchmark::State& state, Scenario scenario, Mode mode) {
   const QpSequence& seq = sequence(scenario);
@@ -72,6 +74,7 @@ void pendulum_sequence(benchmark::State& state, Scenario scenario, Mode mode) {
   const ampc::Matrix<ampc::bench::qp_variables, ampc::bench::qp_variables> h_inverse =
       seq.base.H.llt().solve(decltype(seq.base.H)::Identity());
   ampc::Vector<ampc::bench::qp_variables> x_floor;
+  Eigen::LLT<ampc::Matrix<ampc::bench::qp_variables, ampc::bench::qp_variables>> llt;
   long iterations = 0;
   long failures = 0;
   for (auto _ : state) {
@@ -83,6 +86,10 @@ void pendulum_sequence(benchmark::State& state, Scenario scenario, Mode mode) {
       if (mode == Mode::Floor) {
         x_floor.noalias() = h_inverse * problem.g;
         x_floor = -x_floor;
+        benchmark::DoNotOptimize(x_floor.data());
+      } else if (mode == Mode::Llt) {
+        llt.compute(problem.H);
+        x_floor = llt.solve(-problem.g);
         benchmark::DoNotOptimize(x_floor.data());
       } else {
         const auto& r = mode == Mode::Refactor ? solver.solve(problem) : solver.resolve(problem);
@@ -125,6 +132,9 @@ BENCHMARK_CAPTURE(pendulum_sequence, tracking_refactor, Scenario::CircleTracking
 BENCHMARK_CAPTURE(pendulum_sequence, tracking_floor, Scenario::CircleTracking, Mode::Floor)
     ->Iterations(passes)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pendulum_sequence, tracking_llt, Scenario::CircleTracking, Mode::Llt)
+    ->Iterations(passes)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pendulum_sequence, disturbance_warm, Scenario::DisturbanceRejection, Mode::Warm)
     ->Iterations(passes)
     ->Unit(benchmark::kMillisecond);
@@ -136,6 +146,10 @@ BENCHMARK_CAPTURE(pendulum_sequence, disturbance_refactor, Scenario::Disturbance
     ->Iterations(passes)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pendulum_sequence, disturbance_floor, Scenario::DisturbanceRejection, Mode::Floor)
+    ->Iterations(passes)
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_CAPTURE(pendulum_sequence, disturbance_llt, Scenario::DisturbanceRejection, Mode::Llt)
     ->Iterations(passes)
     ->Unit(benchmark::kMillisecond);
 

@@ -5,6 +5,7 @@
 #include <ampc/core/lu.hpp>
 
 #include <ampc_test_support.hpp>
+#include <cholesky_checks.hpp>
 
 #include <cmath>
 #include <limits>
@@ -17,23 +18,6 @@ ampc::Matrix<N, N, Scalar> random_matrix(std::mt19937& rng) {
   std::normal_distribution<double> normal;
   return ampc::Matrix<N, N, double>::NullaryExpr([&] { return normal(rng); })
       .template cast<Scalar>();
-}
-
-template <int N, typename Scalar>
-void check_cholesky(std::mt19937& rng, Scalar tol) {
-  const ampc::Matrix<N, N, Scalar> a = random_matrix<N, Scalar>(rng);
-  const ampc::Matrix<N, N, Scalar> m =
-      a * a.transpose() + Scalar(0.1) * ampc::Matrix<N, N, Scalar>::Identity();
-  const ampc::Cholesky<N, Scalar> chol(m);
-  REQUIRE(chol.ok());
-  const ampc::Matrix<N, N, Scalar>& l = chol.matrixL();
-  CHECK(l.template triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0));
-  CHECK((l.diagonal().array() > Scalar(0)).all());
-  CHECK((l * l.transpose() - m).norm() <= tol * m.norm());
-  const ampc::Matrix<N, 3, Scalar> b = ampc::Matrix<N, 3, double>::Random().template cast<Scalar>();
-  CHECK((m * chol.solve(b) - b).norm() <= Scalar(100) * tol * b.norm());
-  CHECK((l * chol.solve_lower(b) - b).norm() <= tol * b.norm() * Scalar(10));
-  CHECK((l.transpose() * chol.solve_upper(b) - b).norm() <= tol * b.norm() * Scalar(10));
 }
 
 template <int N, typename Scalar>
@@ -50,13 +34,7 @@ void check_lu(std::mt19937& rng, Scalar tol) {
 }  // namespace
 
 TEST_CASE_TEMPLATE("Cholesky: L Lᵀ = m and m⁻¹b on random SPD matrices", Scalar, double, float) {
-  std::mt19937 rng(3u);
-  const Scalar tol = Scalar(50) * std::numeric_limits<Scalar>::epsilon();
-  for (int trial = 0; trial < 20; ++trial) {
-    check_cholesky<1, Scalar>(rng, tol);
-    check_cholesky<4, Scalar>(rng, tol);
-    check_cholesky<20, Scalar>(rng, tol);
-  }
+  ampc::test::check_cholesky_on_random_matrices<Scalar>();
 }
 
 TEST_CASE("Cholesky: indefinite, singular and non-finite matrices fail") {
@@ -75,6 +53,54 @@ TEST_CASE("Cholesky: indefinite, singular and non-finite matrices fail") {
   CHECK(chol.compute(m));  // only the lower triangle is read
   m(0, 1) = 1e300;
   CHECK(chol.compute(m));
+  m(0, 1) = std::numeric_limits<double>::quiet_NaN();  // the upper triangle is never used
+  CHECK(chol.compute(m));
+  CHECK(chol.matrixL().allFinite());
+}
+
+TEST_CASE("Cholesky: a non-finite or overflowing entry below the diagonal fails") {
+  // The factorization has no finiteness pass over L: each entry of L enters a later pivot
+  // squared, so a NaN, an Inf or an overflow anywhere below the diagonal must reach a pivot.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double bad : {nan, inf, -inf, 1e200}) {
+    for (int i = 1; i < 4; ++i) {
+      for (int j = 0; j < i; ++j) {
+        ampc::Matrix<4, 4> m = 4 * ampc::Matrix<4, 4>::Identity();
+        m(i, j) = bad;
+        CAPTURE(bad);
+        CAPTURE(i);
+        CAPTURE(j);
+        CHECK_FALSE(ampc::Cholesky<4>(m).ok());
+      }
+    }
+  }
+}
+
+TEST_CASE("Cholesky: inverse_diagonal is 1 / diag(L)") {
+  ampc::Matrix<3, 3> m;
+  m << 4, 2, 0, 2, 5, 1, 0, 1, 3;
+  const ampc::Cholesky<3> chol(m);
+  REQUIRE(chol.ok());
+  for (int i = 0; i < 3; ++i) {
+    CHECK(chol.inverse_diagonal()(i) == doctest::Approx(1 / chol.matrixL()(i, i)).epsilon(1e-15));
+  }
+}
+
+TEST_CASE("all_finite: NaN and ±Inf anywhere, huge finite entries, empty vectors") {
+  ampc::Vector<70> v = ampc::Vector<70>::Constant(1e308);
+  CHECK(ampc::all_finite(v));
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
+    for (const int i : {0, 33, 69}) {
+      ampc::Vector<70> w = v;
+      w(i) = bad;
+      CHECK_FALSE(ampc::all_finite(w));
+    }
+  }
+  CHECK(ampc::all_finite(ampc::Vector<0>()));
+  CHECK(ampc::all_finite(ampc::Matrix<3, 2, float>::Constant(3e38f)));
 }
 
 TEST_CASE_TEMPLATE("PartialPivotLu: m x = b on random matrices", Scalar, double, float) {

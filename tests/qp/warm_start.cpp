@@ -126,6 +126,49 @@ TEST_CASE("warm start: an unchanged problem re-solves without a working-set chan
   CHECK(constrained > 25);
 }
 
+TEST_CASE("refactor path: solve() (Cholesky factor only) equals set_hessian() + resolve()") {
+  // solve() forms no H⁻¹ (its fast path runs two triangular solves on the factor) and L⁻ᵀ only
+  // for a constrained problem; set_hessian() forms both. A resolve() after solve() reuses the
+  // factor. The two paths must agree to round-off, constrained or not.
+  ampc::test::GeneratorOptions options;
+  options.infeasible_probability = 0.0;
+  ampc::test::ProblemGenerator<12, 8, double> random(7, options);
+  int constrained = 0;
+  int unconstrained = 0;
+  for (int n = 0; n < 200; ++n) {
+    CAPTURE(n);
+    ampc::QpProblem<12, 8> p;
+    (void)random.next(p);
+    if (n % 3 == 0) {  // every third problem unconstrained: the fast path of both
+      p.lb.setConstant(-ampc::infinity<>);
+      p.ub.setConstant(ampc::infinity<>);
+      p.lbA.setConstant(-ampc::infinity<>);
+      p.ubA.setConstant(ampc::infinity<>);
+    }
+    ampc::ActiveSetSolver<12, 8> refactored;
+    ampc::ActiveSetSolver<12, 8> preset;
+    const auto by_solve = refactored.solve(p);
+    REQUIRE(preset.set_hessian(p.H) == ampc::QpStatus::Success);
+    const auto by_resolve = preset.resolve(p);
+    REQUIRE(by_solve.status == ampc::QpStatus::Success);
+    REQUIRE(by_resolve.status == ampc::QpStatus::Success);
+    const double scale = 1 + by_resolve.x.cwiseAbs().maxCoeff();
+    CHECK((by_solve.x - by_resolve.x).cwiseAbs().maxCoeff() <= 1e-12 * scale);
+    CHECK(by_solve.active_constraints == by_resolve.active_constraints);
+    CHECK(ampc::test::relative_kkt(p, by_solve) <= 1e-9);
+    (by_resolve.active_constraints > 0 ? constrained : unconstrained) += 1;
+    // A new gradient on the reused factor (neither L⁻ᵀ nor H⁻¹ necessarily formed).
+    p.g = -p.g;
+    const auto again = refactored.resolve(p);
+    const auto again_preset = preset.resolve(p);
+    REQUIRE(again.status == ampc::QpStatus::Success);
+    CHECK((again.x - again_preset.x).cwiseAbs().maxCoeff() <=
+          1e-12 * (1 + again_preset.x.cwiseAbs().maxCoeff()));
+  }
+  CHECK(constrained > 40);
+  CHECK(unconstrained > 20);
+}
+
 TEST_CASE("warm start: stale and wrong working sets still solve correctly") {
   ampc::ActiveSetSolver<3, 2> warm;
   ampc::ActiveSetSolver<3, 2> cold;

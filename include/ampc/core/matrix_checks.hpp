@@ -19,7 +19,7 @@ namespace ampc {
 template <typename Derived>
 [[nodiscard]] bool is_symmetric(const Eigen::MatrixBase<Derived>& m,
                                 typename Derived::Scalar relative_tolerance) noexcept {
-  if (m.rows() != m.cols() || !m.allFinite()) return false;
+  if (m.rows() != m.cols() || !all_finite(m)) return false;
   const auto scale = m.cwiseAbs().maxCoeff();
   return (m - m.transpose()).cwiseAbs().maxCoeff() <= relative_tolerance * scale;
 }

@@ -88,7 +88,7 @@ template <int N, typename Scalar>
 [[nodiscard]] EstimationStatus assign_estimate(const Vector<N, Scalar>& x0,
                                                const Matrix<N, N, Scalar>& P0, Vector<N, Scalar>& x,
                                                Matrix<N, N, Scalar>& p) noexcept {
-  if (!x0.allFinite()) return EstimationStatus::NonFiniteInput;
+  if (!all_finite(x0)) return EstimationStatus::NonFiniteInput;
   if (!is_positive_definite(P0)) return EstimationStatus::CovarianceNotPositiveDefinite;
   x = x0;
   p = P0;
@@ -109,7 +109,7 @@ template <int N, typename Scalar>
 template <int N, typename Scalar>
 [[nodiscard]] EstimationStatus robust_cholesky(const Matrix<N, N, Scalar>& m,
                                                Matrix<N, N, Scalar>& factor) noexcept {
-  if (!m.allFinite()) return EstimationStatus::CovarianceNotPositiveDefinite;
+  if (!all_finite(m)) return EstimationStatus::CovarianceNotPositiveDefinite;
   Matrix<N, N, Scalar> work = m;
   symmetrize(work);
   const Scalar largest = work.diagonal().maxCoeff();

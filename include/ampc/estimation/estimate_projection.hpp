@@ -62,9 +62,9 @@ class EstimateProjection {
   ///         empty). On failure @ref projected is ẑ when finite, else zero.
   [[nodiscard]] EstimationStatus project(const StateVector& z, const Covariance& P) noexcept {
     active_rows_ = 0;
-    projected_ = z.allFinite() ? z : StateVector::Zero();
+    projected_ = all_finite(z) ? z : StateVector::Zero();
     if (!configured_) return EstimationStatus::NotConfigured;
-    if (!z.allFinite() || !P.allFinite()) return EstimationStatus::NonFiniteInput;
+    if (!all_finite(z) || !all_finite(P)) return EstimationStatus::NonFiniteInput;
     const Vector<Nc, Scalar> slack = constraints_.h - constraints_.G * z;
     if ((slack.array() >= Scalar(0)).all()) return EstimationStatus::Success;
     const Cholesky<N, Scalar> llt(P);
@@ -81,7 +81,7 @@ class EstimateProjection {
       return EstimationStatus::NumericalIssue;
     }
     const StateVector moved = z + llt.matrixL() * qp.x;
-    if (!moved.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(moved)) return EstimationStatus::NumericalIssue;
     // Re-check the solver's answer on the original rows: a row whose norm overflows (entries
     // near the largest finite value) escapes the solver's scaled violation test, and it then
     // reported Success at a point violating another row by 1.06 (found by fuzzing). Allowed:

@@ -134,9 +134,9 @@ class KalmanFilter {
   ///         changes
   [[nodiscard]] EstimationStatus predict(const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
-    if (!u.allFinite()) return EstimationStatus::NonFiniteInput;
+    if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
     const StateVector x = model_.A * x_ + model_.B * u;
-    if (!x.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(x)) return EstimationStatus::NumericalIssue;
     if (mode_ == KalmanGainMode::SteadyState) {
       x_ = x;
       p_ = steady_.prior;
@@ -144,7 +144,7 @@ class KalmanFilter {
     }
     StateCovariance p = model_.A * p_ * model_.A.transpose() + q_;
     detail::symmetrize(p);
-    if (!p.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(p)) return EstimationStatus::NumericalIssue;
     if (!detail::is_acceptable_covariance(p))
       return EstimationStatus::CovarianceNotPositiveDefinite;
     x_ = x;
@@ -162,26 +162,26 @@ class KalmanFilter {
   ///         Joseph-form P indefinite) or NumericalIssue; on failure nothing changes
   [[nodiscard]] EstimationStatus update(const OutputVector& y, const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
-    if (!u.allFinite()) return EstimationStatus::NonFiniteInput;
-    if (!y.allFinite()) return EstimationStatus::NonFiniteInput;
+    if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
+    if (!all_finite(y)) return EstimationStatus::NonFiniteInput;
     const OutputVector nu = y - model_.C * x_ - model_.D * u;
     if (mode_ == KalmanGainMode::SteadyState) {
       const StateVector x = x_ + steady_.gain * nu;
-      if (!x.allFinite() || !nu.allFinite()) return EstimationStatus::NumericalIssue;
+      if (!all_finite(x) || !all_finite(nu)) return EstimationStatus::NumericalIssue;
       commit(x, steady_.posterior, nu, steady_.s, steady_.gain, steady_.s_llt);
       return EstimationStatus::Success;
     }
     const Matrix<Ny, Nx, Scalar> cp = model_.C * p_;
     OutputCovariance s = cp * model_.C.transpose() + r_;
     detail::symmetrize(s);
-    if (!s.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(s)) return EstimationStatus::NumericalIssue;
     const Cholesky<Ny, Scalar> llt(s);
     if (!llt.ok()) return EstimationStatus::InnovationNotPositiveDefinite;
     // K = P Cᵀ S⁻¹, i.e. Kᵀ = S⁻¹ (C P) because P and S are symmetric.
     const GainMatrix k = llt.solve(cp).transpose();
     const StateVector x = x_ + k * nu;
     const StateCovariance p = joseph(p_, k);
-    if (!x.allFinite() || !p.allFinite() || !nu.allFinite()) {
+    if (!all_finite(x) || !all_finite(p) || !all_finite(nu)) {
       return EstimationStatus::NumericalIssue;
     }
     if (!detail::is_acceptable_covariance(p))

@@ -118,18 +118,12 @@ class ParameterAugmentedModel {
   /// @param xe Nx + Np extended state, @param u Nu input
   [[nodiscard]] AugmentedVector next_state(const AugmentedVector& xe,
                                            const InputVector& u) const noexcept {
-    const StateVector x = xe.template head<Nx>();
-    // Σθᵢ(Aᵢx + Bᵢu) = [A₁ … A_Np](θ ⊗ x) + [B₁ … B_Np](θ ⊗ u): two dense products instead of
-    // forming A(θ) and B(θ) for every sigma point.
-    Vector<Nx * Np, Scalar> theta_x;
-    Vector<Nu * Np, Scalar> theta_u;
-    for (int i = 0; i < Np; ++i) {
-      theta_x.template segment<Nx>(i * Nx) = xe(Nx + i) * x;
-      theta_u.template segment<Nu>(i * Nu) = xe(Nx + i) * u;
-    }
+    // A(θ) x + B(θ) u with A(θ), B(θ) formed first: the same multiply-adds as applying the
+    // structure to θ ⊗ x and θ ⊗ u, but as axpys over whole Nx×Nx and Nx×Nu blocks, which
+    // vectorize better than the Nx-row products (the UKF calls this for every sigma point).
+    const ParameterVector theta = xe.template tail<Np>();
     AugmentedVector next;
-    next.template head<Nx>() =
-        nominal_.A * x + nominal_.B * u + a_structure_ * theta_x + b_structure_ * theta_u;
+    next.template head<Nx>() = A(theta) * xe.template head<Nx>() + B(theta) * u;
     next.template tail<Np>() = (Scalar(1) - leakage_) * xe.template tail<Np>();
     return next;
   }

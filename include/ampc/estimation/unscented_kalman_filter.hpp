@@ -115,7 +115,9 @@ class UnscentedKalmanFilter {
   /// @param P0 Nx×Nx initial covariance, symmetric positive definite
   /// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite
   [[nodiscard]] EstimationStatus reset(const StateVector& x0, const StateCovariance& P0) noexcept {
-    return detail::assign_estimate(x0, P0, x_, p_);
+    const EstimationStatus status = detail::assign_estimate(x0, P0, x_, p_);
+    if (status == EstimationStatus::Success) p_factor_valid_ = false;
+    return status;
   }
 
   /// Replaces the estimate and keeps its covariance, e.g. with the projection of the estimate
@@ -123,7 +125,7 @@ class UnscentedKalmanFilter {
   /// @param x Nx new estimate, finite
   /// @return Success, or NonFiniteInput (nothing changes) for a non-finite x
   [[nodiscard]] EstimationStatus set_state(const StateVector& x) noexcept {
-    if (!x.allFinite()) return EstimationStatus::NonFiniteInput;
+    if (!all_finite(x)) return EstimationStatus::NonFiniteInput;
     x_ = x;
     return EstimationStatus::Success;
   }
@@ -135,18 +137,17 @@ class UnscentedKalmanFilter {
   ///         nothing changes
   [[nodiscard]] EstimationStatus predict(const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
-    if (!u.allFinite()) return EstimationStatus::NonFiniteInput;
-    const EstimationStatus drawn = sigma_.generate(x_, p_);
+    if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
+    const EstimationStatus drawn = draw_sigma_points();
     if (!succeeded(drawn)) return drawn;
     for (int i = 0; i < num_sigma_points; ++i) propagated_.col(i) = f_(sigma_.point(i), u);
-    if (!propagated_.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(propagated_)) return EstimationStatus::NumericalIssue;
     const StateVector x = sigma_.mean_of(propagated_);
     StateCovariance p = sigma_.covariance_of(propagated_, x, propagated_, x) + q_;
     detail::symmetrize(p);
-    if (!x.allFinite() || !p.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(x) || !all_finite(p)) return EstimationStatus::NumericalIssue;
     // A negative centre weight (small α) can make the sample covariance indefinite.
-    if (!detail::is_acceptable_covariance(p))
-      return EstimationStatus::CovarianceNotPositiveDefinite;
+    if (!accept_covariance(p)) return EstimationStatus::CovarianceNotPositiveDefinite;
     x_ = x;
     p_ = p;
     return drawn;
@@ -160,17 +161,17 @@ class UnscentedKalmanFilter {
   ///         on failure nothing changes
   [[nodiscard]] EstimationStatus update(const OutputVector& y, const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
-    if (!u.allFinite()) return EstimationStatus::NonFiniteInput;
-    if (!y.allFinite()) return EstimationStatus::NonFiniteInput;
-    const EstimationStatus drawn = sigma_.generate(x_, p_);
+    if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
+    if (!all_finite(y)) return EstimationStatus::NonFiniteInput;
+    const EstimationStatus drawn = draw_sigma_points();
     if (!succeeded(drawn)) return drawn;
     for (int i = 0; i < num_sigma_points; ++i) measured_.col(i) = h_(sigma_.point(i), u);
-    if (!measured_.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(measured_)) return EstimationStatus::NumericalIssue;
     const OutputVector y_mean = sigma_.mean_of(measured_);
     OutputCovariance s = sigma_.covariance_of(measured_, y_mean, measured_, y_mean) + r_;
     detail::symmetrize(s);
     const GainMatrix cross = sigma_.covariance_of(sigma_.points(), x_, measured_, y_mean);
-    if (!s.allFinite()) return EstimationStatus::NumericalIssue;
+    if (!all_finite(s)) return EstimationStatus::NumericalIssue;
     const Cholesky<Ny, Scalar> llt(s);
     if (!llt.ok()) return EstimationStatus::InnovationNotPositiveDefinite;
     // K = P_xy S⁻¹, i.e. Kᵀ = S⁻¹ P_xyᵀ with S symmetric.
@@ -179,12 +180,11 @@ class UnscentedKalmanFilter {
     const StateVector x = x_ + k * nu;
     StateCovariance p = p_ - k * s * k.transpose();
     detail::symmetrize(p);
-    if (!x.allFinite() || !p.allFinite() || !nu.allFinite()) {
+    if (!all_finite(x) || !all_finite(p) || !all_finite(nu)) {
       return EstimationStatus::NumericalIssue;
     }
     // P − K S Kᵀ is not a Joseph form: with extreme data round-off can make it indefinite.
-    if (!detail::is_acceptable_covariance(p))
-      return EstimationStatus::CovarianceNotPositiveDefinite;
+    if (!accept_covariance(p)) return EstimationStatus::CovarianceNotPositiveDefinite;
     x_ = x;
     p_ = p;
     innovation_ = nu;
@@ -238,6 +238,34 @@ class UnscentedKalmanFilter {
   [[nodiscard]] bool is_configured() const noexcept { return configured_; }
 
  private:
+  /// Sigma points of (x̂, P): from the factor kept when P was accepted, else through
+  /// `detail::robust_cholesky` (which may regularize).
+  [[nodiscard]] EstimationStatus draw_sigma_points() noexcept {
+    if (p_factor_valid_) {
+      sigma_.generate_from_factor(x_, p_factor_);
+      return EstimationStatus::Success;
+    }
+    return sigma_.generate(x_, p_);
+  }
+
+  /// Whether the new (symmetrized, finite) covariance @p p may replace P. Its plain Cholesky
+  /// factor, when it exists, proves p positive definite and is exactly what the next sigma
+  /// points need (robust_cholesky of a symmetric p factorizes p itself), so it is kept for them:
+  /// one factorization per half step instead of two. Otherwise the tolerant test
+  /// `detail::is_acceptable_covariance` decides and the next draw goes through robust_cholesky.
+  /// Commits the factor only on acceptance (on failure nothing changes).
+  [[nodiscard]] bool accept_covariance(const StateCovariance& p) noexcept {
+    const Cholesky<Nx, Scalar> llt(p);
+    if (llt.ok()) {
+      p_factor_ = llt.matrixL();
+      p_factor_valid_ = true;
+      return true;
+    }
+    if (!detail::is_acceptable_covariance(p)) return false;
+    p_factor_valid_ = false;
+    return true;
+  }
+
   Process f_;
   Measurement h_;
   SigmaPoints<Nx, Scalar> sigma_{};
@@ -247,6 +275,8 @@ class UnscentedKalmanFilter {
   OutputCovariance r_ = OutputCovariance::Identity();
   StateVector x_ = StateVector::Zero();
   StateCovariance p_ = StateCovariance::Identity();
+  StateCovariance p_factor_ = StateCovariance::Identity();  // Cholesky factor of p_ (if valid)
+  bool p_factor_valid_ = true;                              // p_ = I: its factor is I
   OutputVector innovation_ = OutputVector::Zero();
   OutputCovariance s_ = OutputCovariance::Identity();
   GainMatrix gain_ = GainMatrix::Zero();

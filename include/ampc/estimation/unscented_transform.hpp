@@ -81,11 +81,19 @@ class SigmaPoints {
     Covariance factor;
     const EstimationStatus status = detail::robust_cholesky(covariance, factor);
     if (!succeeded(status)) return status;
-    factor *= scale_;
-    points_.col(0) = mean;
-    points_.template middleCols<N>(1) = factor.colwise() + mean;
-    points_.template rightCols<N>() = (-factor).colwise() + mean;
+    generate_from_factor(mean, factor);
     return status;
+  }
+
+  /// The sigma points of \f$\mathcal N(\bar x, L L^T)\f$ from a Cholesky factor L that the
+  /// caller already has (a filter that factorized its covariance to accept it).
+  /// @param mean N, @param factor N×N lower-triangular L
+  void generate_from_factor(const StateVector& mean, const Covariance& factor) noexcept {
+    points_.col(0) = mean;
+    for (int i = 0; i < N; ++i) {
+      points_.col(1 + i) = mean + scale_ * factor.col(i);
+      points_.col(1 + N + i) = mean - scale_ * factor.col(i);
+    }
   }
 
   /// The sigma points of the last successful `generate`, N×(2N+1).
@@ -180,7 +188,7 @@ requires TransformFunction<G, N, Scalar>
   }
   Matrix<M, 2 * N + 1, Scalar> y;
   for (int i = 0; i < 2 * N + 1; ++i) y.col(i) = g(sigma.point(i));
-  if (!y.allFinite()) {
+  if (!all_finite(y)) {
     result.status = EstimationStatus::NumericalIssue;
     return result;
   }

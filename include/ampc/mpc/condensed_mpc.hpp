@@ -277,14 +277,14 @@ class CondensedMpc {
         }
       }
     }
-    return problem_.H.allFinite() ? MpcStatus::Success : MpcStatus::InvalidModel;
+    return all_finite(problem_.H) ? MpcStatus::Success : MpcStatus::InvalidModel;
   }
 
   [[nodiscard]] const Result& checked_step(const StateVector& x, const DisturbanceVector& d,
                                            const OutputSequence& y_ref, const InputVector& u_prev,
                                            bool refactorize) noexcept {
     if (!configured_) return fail(MpcStatus::NotConfigured, x, d, u_prev);
-    if (!(x.allFinite() && d.allFinite() && y_ref.allFinite() && u_prev.allFinite())) {
+    if (!(all_finite(x) && all_finite(d) && all_finite(y_ref) && all_finite(u_prev))) {
       return fail(MpcStatus::NonFiniteInput, x, d, u_prev);
     }
     // Gradient Θᵀ Q̄ (Y_free − Y_d) = Fᵀ [x; Y_d; u_{k-1}; d] (eq. 7 / 15); Y_free is kept and
@@ -312,7 +312,7 @@ class CondensedMpc {
     const auto& qp = refactorize ? solver_.solve(problem_) : solver_.resolve(problem_);
     result_.qp_status = qp.status;
     result_.iterations = qp.iterations;
-    if (qp.status != QpStatus::Success || !qp.x.allFinite()) {
+    if (qp.status != QpStatus::Success || !all_finite(qp.x)) {
       solver_.reset();
       return fail(MpcStatus::SolverFailed, x, d, u_prev);
     }
@@ -353,12 +353,12 @@ class CondensedMpc {
     result_.delta_u.template head<Nu>() = result_.u - base;
     result_.slack = Scalar(0);
     OutputSequence& y = result_.predicted_outputs;
-    const bool predictable = configured_ && x.allFinite() && d.allFinite();
+    const bool predictable = configured_ && all_finite(x) && all_finite(d);
     if (predictable) {
       prediction_.free_response(x, base, d, y);
       prediction_.add_forced_response(result_.delta_u, y);
     }
-    if (!predictable || !y.allFinite()) y.setZero();
+    if (!predictable || !all_finite(y)) y.setZero();
     last_u_ = result_.u;
     return result_;
   }

@@ -79,9 +79,12 @@ class Prediction {
   /// \f$[S_0; S_1; \dots; S_P]\f$ ((P+1)·Ny × Nu), the stored step-response coefficients.
   using StepResponseStack = Matrix<(P + 1) * Ny, Nu, Scalar>;
 
-  /// Builds Ψ, the coefficients \f$S_0 \dots S_{P-1+s}\f$ and Ξ by the Markov recursion
-  /// \f$W_0 = C,\; W_{n+1} = W_n A,\; S_{n+1} = S_n + W_n B,\; T_{n+1} = T_n + W_n E\f$:
-  /// P+s steps of one Ny×Nx by Nx×(Nx+Nu+Nd) product each, no matrix powers.
+  /// Builds Ψ, the coefficients \f$S_0 \dots S_{P-1+s}\f$ and Ξ from the Markov parameters
+  /// \f$W_n = C A^n\f$ (n = 0 … P−1+s), \f$S_{n+1} = S_n + W_n B\f$, \f$T_{n+1} = T_n + W_n E\f$.
+  /// The \f$W_n\f$ are stacked by doubling: the first k blocks times \f$A^k\f$ are the next k,
+  /// so ⌈log₂ P⌉ tall products (vectorized over all their rows) replace a chain of P dependent
+  /// Ny×Nx by Nx×Nx products, whose latency dominated the adaptive MPC's rebuild; then all
+  /// \f$W_n B\f$ and \f$W_n E\f$ are one product each, and S and T their running sums.
   /// Allocation-free; used in the adaptive MPC's hot path.
   /// @param A Nx×Nx, @param B Nx×Nu, @param C Ny×Nx, @param D Ny×Nu, @param E Nx×Nd
   /// @param window which P outputs Y holds (sets the offset s: 0 for CurrentStep, 1 for NextStep)
@@ -91,28 +94,39 @@ class Prediction {
                                   const FeedthroughMatrix& D, const DisturbanceMatrix& E,
                                   OutputWindow window) noexcept {
     window_ = window;
-    if (!(A.allFinite() && B.allFinite() && C.allFinite() && D.allFinite() && E.allFinite())) {
+    if (!(all_finite(A) && all_finite(B) && all_finite(C) && all_finite(D) && all_finite(E))) {
       return ModelStatus::NonFiniteInput;
     }
     const int s = shift();
-    const int n_max = P - 1 + s;
-    OutputMatrix w = C;
-    Matrix<Ny, Nd, Scalar> t = Matrix<Ny, Nd, Scalar>::Zero();
-    steps_.template topRows<Ny>() = D;
-    steps_.template bottomRows<Ny>().setZero();  // S_P is only used by NextStep
-    for (int n = 0; n <= n_max; ++n) {
-      if (n >= s) {
-        psi_.template middleRows<Ny>((n - s) * Ny) = w;
-        if constexpr (Nd > 0) xi_.template middleRows<Ny>((n - s) * Ny) = t;
+    const int blocks = P + s;  // W_0 … W_{P−1+s}
+    markov_.template topRows<Ny>() = C;
+    StateMatrix power = A;  // A^k
+    for (int k = 1; k < blocks; k *= 2) {
+      const int rows = std::min(k, blocks - k) * Ny;
+      markov_.middleRows(k * Ny, rows).noalias() = markov_.topRows(rows).lazyProduct(power);
+      if (2 * k < blocks) {
+        const StateMatrix squared = power.lazyProduct(power);
+        power = squared;
       }
-      if (n == n_max) break;
-      steps_.template middleRows<Ny>((n + 1) * Ny) = steps_.template middleRows<Ny>(n * Ny);
-      steps_.template middleRows<Ny>((n + 1) * Ny).noalias() += w * B;
-      if constexpr (Nd > 0) t.noalias() += w * E;
-      const OutputMatrix next = w * A;
-      w = next;
     }
-    const bool finite = psi_.allFinite() && steps_.allFinite() && xi_.allFinite();
+    // S_0 = D, S_{n+1} = S_n + W_n B for n < P−1+s; S_P stays zero for CurrentStep.
+    const int sums = (blocks - 1) * Ny;
+    steps_.template topRows<Ny>() = D;
+    steps_.middleRows(Ny, sums).noalias() = markov_.topRows(sums).lazyProduct(B);
+    if (s == 0) steps_.template bottomRows<Ny>().setZero();
+    for (int n = 1; n < blocks; ++n) {
+      steps_.template middleRows<Ny>(n * Ny) += steps_.template middleRows<Ny>((n - 1) * Ny);
+    }
+    if constexpr (Nd > 0) {
+      // Block j of Ξ is T_{j+s} = Σ_{l < j+s} W_l E (T_0 = 0).
+      const int first = (1 - s) * Ny;
+      xi_.template topRows<Ny>().setZero();
+      xi_.middleRows(first, sums).noalias() = markov_.topRows(sums).lazyProduct(E);
+      for (int j = 1; j < P; ++j) {
+        xi_.template middleRows<Ny>(j * Ny) += xi_.template middleRows<Ny>((j - 1) * Ny);
+      }
+    }
+    const bool finite = all_finite(markov_) && all_finite(steps_) && all_finite(xi_);
     return finite ? ModelStatus::Success : ModelStatus::NumericalIssue;
   }
 
@@ -120,7 +134,7 @@ class Prediction {
   /// @param x Nx, @param u_prev Nu, @param d Nd, @param y P·Ny (output)
   void free_response(const StateVector& x, const InputVector& u_prev, const DisturbanceVector& d,
                      OutputSequence& y) const noexcept {
-    y.noalias() = psi_ * x;
+    y.noalias() = psi() * x;
     y.noalias() += gamma() * u_prev;
     if constexpr (Nd > 0) y.noalias() += xi_ * d;
   }
@@ -150,8 +164,10 @@ class Prediction {
     }
   }
 
-  /// Ψ (P·Ny × Nx), block j = \f$C A^{j+s}\f$.
-  [[nodiscard]] const PsiMatrix& psi() const noexcept { return psi_; }
+  /// Ψ (P·Ny × Nx), block j = \f$C A^{j+s}\f$ (a view into the stacked Markov parameters).
+  [[nodiscard]] auto psi() const noexcept {
+    return markov_.template middleRows<num_predicted>(shift() * Ny);
+  }
   /// Γ (P·Ny × Nu), block j = \f$S_{j+s}\f$ (a view into the step-response stack).
   [[nodiscard]] auto gamma() const noexcept {
     return steps_.template middleRows<num_predicted>(shift() * Ny);
@@ -199,7 +215,8 @@ class Prediction {
     return {j0 * Ny, (j0 + s - m) * Ny, (P - j0) * Ny};
   }
 
-  PsiMatrix psi_ = PsiMatrix::Zero();
+  // [W_0; W_1; …; W_P] with W_n = C Aⁿ ((P+1)·Ny × Nx); W_P is used by NextStep only.
+  Matrix<(P + 1) * Ny, Nx, Scalar> markov_ = Matrix<(P + 1) * Ny, Nx, Scalar>::Zero();
   StepResponseStack steps_ = StepResponseStack::Zero();
   XiMatrix xi_ = XiMatrix::Zero();
   OutputWindow window_ = OutputWindow::CurrentStep;

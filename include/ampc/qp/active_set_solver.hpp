@@ -24,8 +24,9 @@ namespace ampc {
 /// the working set (see docs/qp.md for the algorithm and why it was chosen).
 ///
 /// - **Setup** (@ref set_hessian): validate H, factorize it once and keep \f$L^{-T}\f$ and
-///   \f$H^{-1}\f$. @ref solve does this for `problem.H` on every call (adaptive MPC: H(θ) changes
-///   each step); @ref resolve reuses the last factorization (constant H: the hot path).
+///   \f$H^{-1}\f$; @ref resolve reuses them (constant H: the hot path, no setup work in it).
+///   @ref solve factorizes `problem.H` on every call (adaptive MPC: H(θ) changes each step) and
+///   forms only what that call needs: the fast path runs on the Cholesky factor itself.
 /// - **Fast path**: \f$x_0 = -H^{-1}g\f$ and one feasibility check; when \f$x_0\f$ is feasible
 ///   it is the optimum and the call costs two matrix–vector products.
 /// - **Warm start**: otherwise the dual method starts from the previous call's working set
@@ -60,53 +61,31 @@ class ActiveSetSolver {
   /// @param settings iteration limit and tolerances (checked by every solve: InvalidInput if bad)
   explicit ActiveSetSolver(const Settings& settings) noexcept : settings_(settings) {}
 
-  /// Validates and factorizes the Nv×Nv Hessian for later @ref resolve calls; the warm-start
-  /// working set is kept (it is re-added on the new factor).
+  /// Validates and factorizes the Nv×Nv Hessian for later @ref resolve calls, and forms
+  /// everything that depends on H alone (\f$L^{-T}\f$ and \f$H^{-1}\f$), so that no resolve()
+  /// does setup work; the warm-start working set is kept (it is re-added on the new factor).
   /// @return Success when accepted; NonFiniteInput for NaN/Inf; InvalidInput for an asymmetric H
   ///         (\f$|H_{ij}-H_{ji}| > \sqrt{\varepsilon}\max|H|\f$; the lower triangle is used);
   ///         NonConvex when H is not numerically positive definite
   ///         (Cholesky fails or \f$\min_i L_{ii}^2 \le N_v\,\varepsilon \max_i H_{ii}\f$).
   [[nodiscard]] QpStatus set_hessian(const HessianMatrix& H) noexcept {
-    has_hessian_ = false;
-    factor_valid_ = false;
-    // One pass over the pairs (i ≥ j): finiteness (x − x is NaN for NaN and ±∞), asymmetry and
-    // scale.
-    const Scalar eps = std::numeric_limits<Scalar>::epsilon();
-    int finite = 1;  // int flags: branch-free, and no bitwise-on-bool warnings
-    Scalar asymmetry = Scalar(0);
-    Scalar scale = Scalar(0);
-    for (int j = 0; j < Nv; ++j) {
-      for (int i = j; i < Nv; ++i) {
-        const Scalar lower = H(i, j);
-        const Scalar upper = H(j, i);
-        finite &= int(lower - lower == Scalar(0)) & int(upper - upper == Scalar(0));
-        asymmetry = std::max(asymmetry, std::abs(lower - upper));
-        scale = std::max(scale, std::abs(lower));
-      }
-    }
-    if (!finite) return QpStatus::NonFiniteInput;
-    if (asymmetry > std::sqrt(eps) * scale) return QpStatus::InvalidInput;
-    H_ = H;
-    const Cholesky<Nv, Scalar> llt(H_);
-    if (!llt.ok()) return QpStatus::NonConvex;
-    const Scalar min_pivot = llt.matrixL().diagonal().minCoeff();
-    if (!(min_pivot * min_pivot > Scalar(Nv) * eps * H_.diagonal().maxCoeff())) {
-      return QpStatus::NonConvex;
-    }
-    // J0 = L^{-T}: the dual method works in the coordinates y = L^T x, where H becomes I.
-    detail::invert_lower_triangular(llt.matrixL(), Hinv_);  // Hinv_ as scratch for L⁻¹
-    J0_ = Hinv_.transpose();
-    resolves_since_setup_ = 0;
-    has_hessian_ = true;
+    const QpStatus status = factorize(H);
+    if (status != QpStatus::Success) return status;
+    form_inverse_factor();
+    Hinv_.noalias() = J0_ * J0_.transpose();
+    hessian_inverse_formed_ = true;
     return QpStatus::Success;
   }
 
-  /// Factorizes `problem.H` (@ref set_hessian) and solves; the working set of the previous call
-  /// is the warm start. Use it when H changes between calls.
-  /// @return the result (also kept, see @ref result); `status` as documented on @ref QpResult
+  /// Factorizes `problem.H` and solves; the working set of the previous call is the warm start.
+  /// Use it when H changes between calls. Only what this solve needs is formed: the Cholesky
+  /// factor always, \f$L^{-T}\f$ only when a constraint is active, \f$H^{-1}\f$ never (a
+  /// following resolve() reuses the factor; call set_hessian() for a constant H).
+  /// @return the result (also kept, see @ref result); `status` as documented on @ref QpResult,
+  ///         and the statuses of @ref set_hessian for a rejected H
   [[nodiscard]] const Result& solve(const Problem& problem) noexcept {
     iterations_ = 0;
-    const QpStatus setup = set_hessian(problem.H);
+    const QpStatus setup = factorize(problem.H);
     if (setup != QpStatus::Success) return fail(setup);
     return resolve(problem);
   }
@@ -126,14 +105,13 @@ class ActiveSetSolver {
     if (input != QpStatus::Success && input != QpStatus::Infeasible) return fail(input);
     unconstrained_minimizer(problem.g);
     detail::multiply(problem.A, x0_, ax_);
-    if (!x0_.allFinite() || !ax_.allFinite()) {
+    if (!all_finite(x0_) || !all_finite(ax_)) {
       // Off the hot path: tell NaN/Inf in g or A from an overflow of finite data.
-      const bool finite_data = problem.g.allFinite() && problem.A.allFinite();
+      const bool finite_data = all_finite(problem.g) && all_finite(problem.A);
       return fail(finite_data ? QpStatus::NumericalIssue : QpStatus::NonFiniteInput);
     }
     if (input == QpStatus::Infeasible) {
       x_ = x0_;
-      factor_.reset(J0_);
       clear_working_set();
       return finish(QpStatus::Infeasible, problem);
     }
@@ -253,22 +231,55 @@ class ActiveSetSolver {
     return crossed ? QpStatus::Infeasible : QpStatus::Success;
   }
 
-  /// x0_ = −H⁻¹g. The first resolve after set_hessian uses the factor twice (J0 J0ᵀ g); from the
-  /// second one on, H⁻¹ is formed once and the fast path costs one product. So a solve() per
-  /// step (H changing) never pays for H⁻¹, and a constant-H loop gets the cheapest fast path.
-  void unconstrained_minimizer(const VariableVector& g) noexcept {
-    if (resolves_since_setup_ < 2) ++resolves_since_setup_;
-    if (resolves_since_setup_ == 1) {
-      detail::multiply_transposed(J0_, g, w_);
-      detail::multiply(J0_, w_, x0_);
-    } else {
-      if (resolves_since_setup_ == 2) {
-        Hinv_.noalias() = J0_ * J0_.transpose();
-        resolves_since_setup_ = 3;
-      }
-      detail::multiply(Hinv_, g, x0_);
+  /// Validates H and computes its Cholesky factor; \f$L^{-T}\f$ and \f$H^{-1}\f$ are marked as not
+  /// formed (set_hessian forms both, a solve() only what it needs).
+  [[nodiscard]] QpStatus factorize(const HessianMatrix& H) noexcept {
+    has_hessian_ = false;
+    factor_valid_ = false;
+    inverse_factor_formed_ = false;
+    hessian_inverse_formed_ = false;
+    // x − x is 0 for a finite x and NaN for NaN and ±∞, so one vectorized sum tells whether
+    // every entry is finite; then the scale (vectorized) and the asymmetry over the pairs i > j.
+    if (!((H.array() - H.array()).sum() == Scalar(0))) return QpStatus::NonFiniteInput;
+    const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+    const Scalar scale = H.cwiseAbs().maxCoeff();
+    Scalar asymmetry = Scalar(0);
+    for (int j = 0; j < Nv; ++j) {
+      for (int i = j + 1; i < Nv; ++i) asymmetry = std::max(asymmetry, std::abs(H(i, j) - H(j, i)));
     }
-    x0_ = -x0_;
+    if (asymmetry > std::sqrt(eps) * scale) return QpStatus::InvalidInput;
+    H_ = H;
+    if (!llt_.compute(H_)) return QpStatus::NonConvex;
+    const Scalar min_pivot = llt_.matrixL().diagonal().minCoeff();
+    if (!(min_pivot * min_pivot > Scalar(Nv) * eps * H_.diagonal().maxCoeff())) {
+      return QpStatus::NonConvex;
+    }
+    has_hessian_ = true;
+    return QpStatus::Success;
+  }
+
+  /// J0 = L^{-T}: the dual method works in the coordinates y = L^T x, where H becomes I.
+  void form_inverse_factor() noexcept {
+    detail::invert_lower_triangular(llt_.matrixL(), llt_.inverse_diagonal(), J0_);
+    J0_.transposeInPlace();
+    inverse_factor_formed_ = true;
+  }
+
+  /// Starts the working-set factorization from J0 (formed here when a solve() skipped it).
+  void reset_factor() noexcept {
+    if (!inverse_factor_formed_) form_inverse_factor();
+    factor_.reset(J0_);
+  }
+
+  /// x0_ = −H⁻¹g: one product with H⁻¹ after set_hessian, two triangular solves with the
+  /// Cholesky factor after a solve() (which does not form H⁻¹).
+  void unconstrained_minimizer(const VariableVector& g) noexcept {
+    if (hessian_inverse_formed_) {
+      detail::multiply(Hinv_, g, x0_);
+      x0_ = -x0_;
+    } else {
+      x0_ = -llt_.solve(g);
+    }
   }
 
   /// Whether x0 and A x0 satisfy every side to the primal tolerance (infinite sides pass).
@@ -292,7 +303,11 @@ class ActiveSetSolver {
       A_ = p.A;
       At_ = p.A.transpose();
       for (int r = 0; r < Nc; ++r) {
-        row_norm_(r) = At_.col(r).stableNorm();  // no overflow of the squares for huge rows
+        // ‖a‖ scaled by its largest entry: no overflow of the squares for huge rows, and no
+        // stableNorm, whose blocked kernel reserves a 16–32 kB stack frame (a Cortex-M's whole
+        // stack budget) even for a 20-entry row.
+        const Scalar largest = At_.col(r).cwiseAbs().maxCoeff();
+        row_norm_(r) = largest > Scalar(0) ? largest * (At_.col(r) / largest).norm() : Scalar(0);
         inv_row_norm_(r) = row_norm_(r) > Scalar(0) ? Scalar(1) / row_norm_(r) : Scalar(1);
         row_abs_sum_(r) = At_.col(r).template lpNorm<1>();
       }
@@ -337,7 +352,7 @@ class ActiveSetSolver {
       members_[kept++] = m;
     }
     if (factor_valid_ && kept == working_set_size_) return;
-    factor_.reset(J0_);
+    reset_factor();
     const int candidates = kept;
     working_set_size_ = 0;
     const Scalar dep2 = settings_.dependency_tolerance * settings_.dependency_tolerance;
@@ -555,7 +570,7 @@ class ActiveSetSolver {
     if (warm) {
       prepare_warm_start(p);
     } else {
-      factor_.reset(J0_);
+      reset_factor();
       working_set_size_ = 0;
       x_ = x0_;
     }
@@ -622,15 +637,17 @@ class ActiveSetSolver {
     result_.active_constraints = working_set_size_;
     // From x itself, not the dual iteration's running value: that one is a difference of terms
     // of size gᵀH⁻¹g, which cancels to nothing when huge gradients are held by active sides.
-    result_.objective = Scalar(0.5) * x_.dot(H_ * x_) + p.g.dot(x_);
+    VariableVector hx;
+    detail::multiply(H_, x_, hx);
+    result_.objective = Scalar(0.5) * x_.dot(hx) + p.g.dot(x_);
     if (status == QpStatus::Success) {
       factor_valid_ = true;
     } else {
       clear_working_set();
     }
     result_.max_violation = sides.max_violation;
-    const bool finite = result_.x.allFinite() && result_.bound_multipliers.allFinite() &&
-                        result_.constraint_multipliers.allFinite() &&
+    const bool finite = all_finite(result_.x) && all_finite(result_.bound_multipliers) &&
+                        all_finite(result_.constraint_multipliers) &&
                         std::isfinite(result_.objective) && std::isfinite(result_.max_violation);
     if (!finite) return fail(QpStatus::NumericalIssue);
     return result_;
@@ -654,6 +671,7 @@ class ActiveSetSolver {
   Result result_{};
   Factor factor_{};
   HessianMatrix H_ = HessianMatrix::Identity();
+  Cholesky<Nv, Scalar> llt_{};                      // H = L Lᵀ
   HessianMatrix J0_ = HessianMatrix::Identity();    // L^{-T}
   HessianMatrix Hinv_ = HessianMatrix::Identity();  // L^{-T} L^{-1}
   Matrix<Nc, Nv, Scalar> A_ = Matrix<Nc, Nv, Scalar>::Zero();
@@ -682,9 +700,10 @@ class ActiveSetSolver {
   VariableVector t_ = VariableVector::Zero();
   std::array<Member, Nv> members_{};
   int working_set_size_ = 0;
-  int resolves_since_setup_ = 0;  // 0, 1, 2, then 3 = H⁻¹ formed
   int iterations_ = 0;
   bool has_hessian_ = false;
+  bool inverse_factor_formed_ = false;   // J0_ holds L^{-T} of the current H
+  bool hessian_inverse_formed_ = false;  // Hinv_ holds H^{-1} of the current H
   bool factor_valid_ = false;
   bool rows_cached_ = false;
 };

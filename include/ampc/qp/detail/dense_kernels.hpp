@@ -11,16 +11,19 @@ namespace ampc::detail {
 /// finished from the top down; each finished row is eliminated from the rows below it with
 /// column updates that are contiguous in column-major storage and independent of each other, so
 /// the N³/6 multiply-adds are not one serial chain of divisions (as solving the columns one
-/// after another would be).
+/// after another would be). @p inverse_diagonal holds \f$1/L_{ll}\f$
+/// (`Cholesky::inverse_diagonal()`).
 template <int N, typename Scalar>
-void invert_lower_triangular(const Matrix<N, N, Scalar>& L, Matrix<N, N, Scalar>& X) noexcept {
+void invert_lower_triangular(const Matrix<N, N, Scalar>& L,
+                             const Vector<N, Scalar>& inverse_diagonal,
+                             Matrix<N, N, Scalar>& X) noexcept {
   X.setIdentity();
   for (int l = 0; l < N; ++l) {
-    const Scalar inverse_pivot = Scalar(1) / L(l, l);
+    const Scalar inverse_pivot = inverse_diagonal(l);
     for (int j = 0; j <= l; ++j) {
       const Scalar x = X(l, j) * inverse_pivot;
       X(l, j) = x;
-      for (int i = l + 1; i < N; ++i) X(i, j) -= L(i, l) * x;
+      X.col(j).tail(N - 1 - l) -= x * L.col(l).tail(N - 1 - l);
     }
   }
 }
