@@ -4,11 +4,11 @@ add_library(pendulum_example INTERFACE)
 target_include_directories(pendulum_example INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pendulum_example INTERFACE ampc::sim)
 
-# The prediction model (prediction_model.hpp), the three controllers and run_closed_loop
-# (controllers.hpp), compiled once: instantiating the MPCs, filters and plant at the pendulum's
-# sizes is the costliest compile of the project, and the demo, the fuzzy study, tests/pendulum
-# and benchmarks/pendulum_* all need it.
-add_library(pendulum_controllers STATIC controllers.cpp prediction_model.cpp)
+# The prediction model (prediction_model.hpp), the controllers in double and float and
+# run_closed_loop (controllers.hpp), compiled once: instantiating the MPCs, filters and plant at
+# the pendulum's sizes is the costliest compile of the project, and the demo, the fuzzy study,
+# tests/pendulum and benchmarks/pendulum_* all need it.
+add_library(pendulum_controllers STATIC controllers.cpp controllers_float.cpp prediction_model.cpp)
 target_link_libraries(pendulum_controllers PUBLIC pendulum_example PRIVATE ampc_warnings)
 
 # The programs' command lines use CLI11 (why: cli.hpp), only here: the library and the headers

@@ -5,15 +5,13 @@
 // time series and its summary; it has no global state, so independent runs may execute in
 // parallel threads (the fuzzy study does).
 
-#include <ampc/estimation/estimation_status.hpp>
 #include <ampc/monitor/cycle_monitor.hpp>
 #include <ampc/monitor/running_statistics.hpp>
-#include <ampc/mpc/mpc_result.hpp>
-#include <ampc/qp/qp_status.hpp>
 #include <ampc/sim/sim.hpp>
 
 #include <pendulum/cascade.hpp>
 #include <pendulum/model.hpp>
+#include <pendulum/outer_controllers.hpp>
 #include <pendulum/scenarios.hpp>
 #include <pendulum/sensors.hpp>
 
@@ -26,57 +24,8 @@
 
 namespace pendulum {
 
-/// The paper's MPC tuning shared by all three controllers: P = 70, M = 10, Δt = 10 ms.
-inline constexpr int prediction_horizon = 70;
-/// Control horizon M.
-inline constexpr int control_horizon = 10;
-/// Outer-loop sample time Δt in s.
-inline constexpr double outer_sample_time = 0.01;
 /// Inner-loop ticks per outer sample (1 kHz / 100 Hz).
 inline constexpr int inner_ticks = 10;
-
-/// The reference preview Y_d = [r_d(t_k); r_d(t_{k+1}); …; r_d(t_{k+P−1})] (2P).
-using ReferencePreview = ampc::Vector<2 * prediction_horizon>;
-
-/// What an outer controller reports for one sample.
-///
-/// **Estimator failures.** A filter step or projection that does not succeed leaves the
-/// estimate as it was (the prediction, for a rejected measurement update); the MPC then runs
-/// on that finite estimate, never on NaN, and the failure is counted
-/// (RunSummary::estimator_failures).
-struct ControlDecision {
-  Vector2 u = Vector2::Zero();  ///< cart set-points for the coming sample (m)
-  int qp_iterations = 0;        ///< active-set iterations of this sample's QP
-  /// The MPC step's status (Success: its QP solved; otherwise u is the safe input).
-  ampc::MpcStatus mpc_status = ampc::MpcStatus::Success;
-  /// The QP's status (NotConfigured when the MPC rejected the step before posing it).
-  ampc::QpStatus qp_status = ampc::QpStatus::Success;
-  /// The estimator's: the filter step's status, or the projection's when that failed.
-  ampc::EstimationStatus estimator_status = ampc::EstimationStatus::Success;
-  bool has_parameters = false;  ///< θ̂ below is meaningful (adaptive MPC)
-  ampc::Vector<6> parameters = ampc::Vector<6>::Zero();  ///< θ̂₁ … θ̂₆ (eq. 10)
-  bool has_disturbance = false;  ///< d̂ below is meaningful (MPC with disturbance rejection)
-  Vector2 disturbance = Vector2::Zero();  ///< d̂ (eq. 13)
-  bool model_rejected = false;  ///< the adaptive MPC's validity policy rejected this sample's model
-
-  /// The MPC step succeeded (its QP solved).
-  [[nodiscard]] bool solved() const noexcept { return ampc::succeeded(mpc_status); }
-  /// The estimator's step (and projection) succeeded.
-  [[nodiscard]] bool estimator_ok() const noexcept { return ampc::succeeded(estimator_status); }
-};
-
-/// An outer-loop controller: one noexcept call per sample with the measured sphere position y
-/// and the reference preview, filling a ControlDecision.
-///
-/// | expression | meaning |
-/// |---|---|
-/// | `c.step(y, preview, decision)` | estimator update with y, MPC solve, decision.u = u_k |
-template <typename C>
-concept OuterLoopController = requires(C& c, const Vector2& y, const ReferencePreview& preview,
-                                       ControlDecision& decision) {
-  { c.step(y, preview, decision) }
-  noexcept;
-};
 
 /// The encoders of the runs: quantization plus white noise of 5 µm (carts) and 0.2 mrad
 /// (angles), about twice the quantization's own standard deviation.
@@ -157,7 +106,9 @@ struct NoEvents {
 };
 
 /// Runs @p config's scenario with @p controller on the plant with Dof = 4 (pendulum) or 7
-/// (added mass). The plant starts at rest in the lower equilibrium, the set-point at 0.
+/// (added mass). The plant starts at rest in the lower equilibrium, the set-point at 0. A
+/// controller in another scalar than double (float) gets y and the preview rounded to it; its
+/// decision is recorded in double.
 /// @param events called as `events.template operator()<Dof>(t, plant)` at every sample
 ///               time t before the measurement, to change the plant (disturbance schedules,
 ///               attaching the mass); see tests/pendulum/soak.cpp
@@ -185,8 +136,11 @@ template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
   ampc::CycleMonitor<5000> cycles(std::chrono::duration<double>(outer_sample_time),
                                   std::chrono::duration<double>(5e-3));
   RunSummary& summary = result.summary;
+  using Scalar = typename controller_scalar<Controller>::type;
   ReferencePreview preview;
   ControlDecision decision;
+  [[maybe_unused]] BasicReferencePreview<Scalar> preview_s;
+  [[maybe_unused]] BasicControlDecision<Scalar> decision_s;
   for (int k = 0; k < steps; ++k) {
     const double t = k * outer_sample_time;
     events.template operator()<Dof>(t, plant);
@@ -195,9 +149,19 @@ template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
     for (int i = 0; i < prediction_horizon; ++i) {
       preview.segment<2>(2 * i) = reference(t + i * outer_sample_time);
     }
-    const auto start = std::chrono::steady_clock::now();
-    controller.step(y, preview, decision);
-    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    std::chrono::duration<double> elapsed{};
+    if constexpr (std::same_as<Scalar, double>) {
+      const auto start = std::chrono::steady_clock::now();
+      controller.step(y, preview, decision);
+      elapsed = std::chrono::steady_clock::now() - start;
+    } else {
+      const ampc::Vector<2, Scalar> y_s = y.template cast<Scalar>();
+      preview_s = preview.template cast<Scalar>();
+      const auto start = std::chrono::steady_clock::now();
+      controller.step(y_s, preview_s, decision_s);
+      elapsed = std::chrono::steady_clock::now() - start;
+      decision = decision_s.template cast<double>();
+    }
     cycles.record(elapsed, decision.solved());
 
     const Vector3 sphere = sphere_position(plant_parameters, q);
