@@ -33,6 +33,9 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
                                                ${PROJECT_SOURCE_DIR}/examples)
   if(module STREQUAL "pendulum")
     target_link_libraries(${target} PRIVATE pendulum_controllers)
+    # The firmware's replay input (float_controllers.cpp checks the host float run against it).
+    target_compile_definitions(${target} PRIVATE
+      "AMPC_REPLAY_DATA=\"${CMAKE_CURRENT_SOURCE_DIR}/data/pendulum_replay.bin\"")
   elseif(module STREQUAL "fuzzy")
     target_link_libraries(${target} PRIVATE ampc::fuzzy)
   endif()
