@@ -51,7 +51,6 @@ macro(ampc_require_package name)
 endmacro()
 
 ampc_require_package(Eigen3 3.4 NO_MODULE)
-find_package(Threads REQUIRED)  # ampc::fuzzy evaluates the transformation method in parallel
 
 add_library(ampc INTERFACE)
 add_library(ampc::ampc ALIAS ampc)
@@ -60,6 +59,16 @@ target_include_directories(ampc INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ampc INTERFACE Eigen3::Eigen)
+
+# A bare-metal build (the cortex-m4 preset, cmake/arm-none-eabi-cortex-m4.cmake) is the pendulum
+# firmware alone: no threads, no Boost, no host programs, no install rules.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  enable_testing()
+  add_subdirectory(examples/pendulum/embedded/firmware)
+  return()
+endif()
+
+find_package(Threads REQUIRED)  # ampc::fuzzy evaluates the transformation method in parallel
 
 # ampc::fuzzy: the offline uncertainty analysis (threads), kept out of the control programs.
 add_library(ampc_fuzzy INTERFACE)

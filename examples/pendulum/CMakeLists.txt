@@ -72,6 +72,9 @@ add_test(NAME pendulum_demo_arguments
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzzy_study.cmake OPTIONAL)
 
+# The controllers on a Cortex-M4F (docs/embedded.md): the replay-data recorder and the QEMU check.
+add_subdirectory(embedded)
+
 # The estimator tuning chosen by a program (docs/pendulum.md, "Estimator tuning"): a training
 # set disjoint from the evaluation scenarios, worst-case score against mpc. The ctest (in the test
 # preset, ≈ 20 s) fails when EstimatorTuning's defaults are not the program's choice.
