@@ -19,7 +19,6 @@
 
 #include <pendulum/parameters.hpp>
 
-#include <concepts>
 #include <type_traits>
 #include <utility>
 
