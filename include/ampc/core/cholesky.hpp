@@ -35,29 +35,35 @@ class Cholesky {
   /// @return ok()
   bool compute(const MatrixType& m) noexcept {
     ok_ = false;
-    for (int j = 0; j < N; ++j) {
-      // Left-looking: column j of L is m(j:, j) − Σ_{k<j} L(j, k) L(j:, k), from contiguous
-      // columns of L (axpys, not strided row dot products).
-      Vector<N, Scalar> column;
-      if constexpr (simd) {
-        // Whole fixed-size columns: 3× the multiply-adds of the triangle, but fully unrolled
-        // packets beat the runtime-length segments (≈ 1.5× faster at N = 20 with AVX-512).
-        column = m.col(j);
-        for (int k = 0; k < j; ++k) column -= l_(j, k) * l_.col(k);
-      } else {
-        // Scalar targets (a Cortex-M FPU): only the N³/6 multiply-adds of the triangle.
-        column.tail(N - j) = m.col(j).tail(N - j);
-        for (int k = 0; k < j; ++k) column.tail(N - j) -= l_(j, k) * l_.col(k).tail(N - j);
+    if constexpr (simd) {
+      // Right-looking on whole fixed-size columns: once column j is final it is subtracted from
+      // every later column. Those updates are independent of each other (a left-looking column
+      // is one dependent chain of multiply-adds) and fully unrolled packets (≈ 2.5× faster at
+      // N = 20 with AVX-512 than runtime-length segments), for 3× the multiply-adds of the
+      // triangle. The upper triangle is scratch, cleared as each column becomes final.
+      l_ = m;
+      for (int j = 0; j < N; ++j) {
+        const Scalar diagonal = pivot_root(j, l_(j, j));
+        if (!(diagonal > Scalar(0))) return false;
+        l_.col(j) *= inverse_diagonal_(j);
+        l_.col(j).head(j).setZero();
+        l_(j, j) = diagonal;
+        for (int k = j + 1; k < N; ++k) l_.col(k) -= l_(k, j) * l_.col(j);
       }
-      const Scalar pivot = column(j);
-      // Every entry of L enters a later pivot squared, so a NaN or an overflow anywhere in the
-      // factor surfaces here: no separate finiteness pass over L is needed.
-      if (!(pivot > Scalar(0)) || !std::isfinite(pivot)) return false;
-      const Scalar diagonal = std::sqrt(pivot);
-      inverse_diagonal_(j) = Scalar(1) / diagonal;
-      l_.col(j).tail(N - j) = column.tail(N - j) * inverse_diagonal_(j);
-      l_(j, j) = diagonal;
-      l_.col(j).head(j).setZero();
+    } else {
+      // Scalar targets (a Cortex-M FPU): left-looking on the column segments below the
+      // diagonal, the N³/6 multiply-adds of the triangle: column j is
+      // m(j:, j) − Σ_{k<j} L(j, k) L(j:, k).
+      for (int j = 0; j < N; ++j) {
+        auto column = l_.col(j).tail(N - j);
+        column = m.col(j).tail(N - j);
+        for (int k = 0; k < j; ++k) column -= l_(j, k) * l_.col(k).tail(N - j);
+        const Scalar diagonal = pivot_root(j, column(0));
+        if (!(diagonal > Scalar(0))) return false;
+        column *= inverse_diagonal_(j);
+        column(0) = diagonal;
+        l_.col(j).head(j).setZero();
+      }
     }
     ok_ = true;
     return ok_;
@@ -110,6 +116,16 @@ class Cholesky {
   }
 
  private:
+  /// √pivot, and 1/√pivot stored for column j; 0 when the pivot is not positive and finite.
+  /// Every entry of L enters a later pivot squared, so a NaN or an overflow anywhere in the
+  /// factor surfaces here: no separate finiteness pass over L is needed.
+  Scalar pivot_root(int j, Scalar pivot) noexcept {
+    if (!(pivot > Scalar(0)) || !std::isfinite(pivot)) return Scalar(0);
+    const Scalar diagonal = std::sqrt(pivot);
+    inverse_diagonal_(j) = Scalar(1) / diagonal;
+    return diagonal;
+  }
+
   // Whether Eigen vectorizes Scalar on this target (SSE/AVX/NEON; not a Cortex-M4).
   static constexpr bool simd = Eigen::internal::packet_traits<Scalar>::Vectorizable;
 

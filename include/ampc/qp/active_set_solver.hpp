@@ -243,10 +243,11 @@ class ActiveSetSolver {
     if (!((H.array() - H.array()).sum() == Scalar(0))) return QpStatus::NonFiniteInput;
     const Scalar eps = std::numeric_limits<Scalar>::epsilon();
     const Scalar scale = H.cwiseAbs().maxCoeff();
-    Scalar asymmetry = Scalar(0);
-    for (int j = 0; j < Nv; ++j) {
-      for (int i = j + 1; i < Nv; ++i) asymmetry = std::max(asymmetry, std::abs(H(i, j) - H(j, i)));
-    }
+    // Hᵀ through Eigen's blocked in-place transpose (packet shuffles) keeps the comparison
+    // vectorized; H_ is the scratch and ends up holding H.
+    H_ = H;
+    H_.transposeInPlace();
+    const Scalar asymmetry = (H_ - H).cwiseAbs().maxCoeff();
     if (asymmetry > std::sqrt(eps) * scale) return QpStatus::InvalidInput;
     H_ = H;
     if (!llt_.compute(H_)) return QpStatus::NonConvex;
