@@ -3,6 +3,8 @@
 /// The fuzzy module: fuzzy numbers, the transformation method and its influence measures
 /// (offline uncertainty analysis, paper section "Fuzzy-Arithmetical Uncertainty Analysis").
 
+#include <ampc/fuzzy/checkpoint.hpp>
+#include <ampc/fuzzy/executor.hpp>
 #include <ampc/fuzzy/fuzzy_model.hpp>
 #include <ampc/fuzzy/fuzzy_number.hpp>
 #include <ampc/fuzzy/fuzzy_parameter.hpp>

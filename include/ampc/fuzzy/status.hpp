@@ -34,6 +34,11 @@ enum class FuzzyStatus {
   InsufficientLevels,  ///< Hanss' degree of influence needs m ≥ 2 (its weights μ_j vanish at j = 0)
   ZeroInfluence,       ///< every influence measure is zero (a crisp output, or gain factors
                        ///< that cancel), so no share can be formed
+  CheckpointIoError,   ///< a checkpoint file could not be read, created or appended to
+  CheckpointCorrupt,   ///< a checkpoint file is truncated or a record fails its checksum
+  CheckpointMismatch,  ///< a checkpoint file is not ampc's, or belongs to another study or build
+  RemoteResult,        ///< this process evaluated grid points for another one (MPI rank 0), which
+                       ///< holds the result
 };
 
 /// Human-readable name of a @ref ampc::fuzzy::FuzzyStatus.
@@ -83,6 +88,14 @@ enum class FuzzyStatus {
       return "InsufficientLevels";
     case FuzzyStatus::ZeroInfluence:
       return "ZeroInfluence";
+    case FuzzyStatus::CheckpointIoError:
+      return "CheckpointIoError";
+    case FuzzyStatus::CheckpointCorrupt:
+      return "CheckpointCorrupt";
+    case FuzzyStatus::CheckpointMismatch:
+      return "CheckpointMismatch";
+    case FuzzyStatus::RemoteResult:
+      return "RemoteResult";
   }
   return "Unknown";
 }

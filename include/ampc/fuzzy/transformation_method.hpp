@@ -3,8 +3,10 @@
 /// Hanss' transformation method (paper ref. [4]): propagates fuzzy parameters through an
 /// arbitrary model by evaluating it on a grid per α-level, in parallel.
 
+#include <ampc/fuzzy/checkpoint.hpp>
 #include <ampc/fuzzy/detail/evaluation.hpp>
 #include <ampc/fuzzy/detail/grid.hpp>
+#include <ampc/fuzzy/executor.hpp>
 #include <ampc/fuzzy/fuzzy_model.hpp>
 #include <ampc/fuzzy/fuzzy_number.hpp>
 #include <ampc/fuzzy/fuzzy_parameter.hpp>
@@ -18,6 +20,7 @@
 #include <functional>
 #include <limits>
 #include <ranges>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -27,12 +30,20 @@ namespace ampc::fuzzy {
 /// How to run a transformation. Not part of the result: the same inputs give bit-identical
 /// outputs whatever these are (except a cancelled run).
 struct TransformationOptions {
-  /// Worker threads, the calling thread included; 0 means all hardware threads.
+  /// Worker threads of the overload without an executor (a @ref ThreadExecutor), the calling
+  /// thread included; 0 means all hardware threads.
   unsigned threads = std::thread::hardware_concurrency();
-  /// Called as progress(done, total) after every model evaluation, from the worker threads but
-  /// never concurrently (a mutex serializes it), with done rising 1 … total. Return false to
-  /// cancel: the result then has status Cancelled. May be empty.
+  /// Called as progress(done, total) after every model evaluation, from the executor's threads
+  /// but never concurrently (a mutex serializes it), with done rising to total (from the number
+  /// of points restored from the checkpoint). Return false to cancel: the result then has
+  /// status Cancelled. May be empty.
   std::function<bool(std::size_t done, std::size_t total)> progress;
+  /// An open checkpoint, or null: points it holds for this transformation are restored instead
+  /// of evaluated, and every point evaluated is appended to it. Used only by the process that
+  /// holds the results.
+  Checkpoint* checkpoint = nullptr;
+  /// This transformation's name among those sharing @ref checkpoint (e.g. the controller).
+  std::string checkpoint_label;
   /// Refuse (status TooManyEvaluations), before evaluating anything, a grid with more
   /// distinct points than this, or a level count m ≥ this.
   std::size_t max_evaluations = 10'000'000;
@@ -49,9 +60,11 @@ struct TransformationResult {
   /// One fuzzy number per output element (K of them; a time series becomes a fuzzy-valued time
   /// series), each with m + 1 cuts at μ_j = j/m. Empty unless status is Success.
   std::vector<FuzzyNumber<Scalar>> outputs;
-  /// Model calls made: the number of distinct grid points on success (on failure or
-  /// cancellation the count reached, which may depend on timing).
+  /// Model calls made: the number of distinct grid points on success, less those restored from
+  /// the checkpoint (on failure or cancellation the count reached, which may depend on timing).
   std::size_t evaluations = 0;
+  /// Grid points restored from the checkpoint instead of evaluated.
+  std::size_t restored = 0;
   /// InvalidParameter: index of the first invalid parameter. Model failures (NonFiniteOutput,
   /// EmptyOutput, InconsistentOutputSize, ModelException): the lowest failing grid point,
   /// whatever the thread count. npos otherwise.
@@ -137,29 +150,33 @@ requires FuzzyParameter<std::ranges::range_value_t<Params>>
 /// Unlike naive interval arithmetic, a parameter that occurs several times in the model takes
 /// one value per evaluation, so there is no dependency problem (x − x is exactly 0).
 ///
-/// The evaluations run on `options.threads` threads; the result is bit-identical for every
-/// thread count. Throws nothing but std::bad_alloc when memory runs out; the model's
-/// exceptions are caught and reported (ModelException).
+/// @p executor evaluates the grid points (@ref SerialExecutor, @ref ThreadExecutor, or
+/// ampc::fuzzy::mpi::MpiExecutor); the result is bit-identical for every executor, thread or
+/// rank count, and for a run resumed from a checkpoint. Throws nothing but std::bad_alloc when
+/// memory runs out; the model's exceptions are caught and reported (ModelException).
 ///
-/// @param params  n ≥ 1 parameters satisfying @ref ampc::fuzzy::FuzzyParameter
-///                (e.g. `std::vector<TriangularFuzzyNumber<>>`), in the order the model
-///                receives their values
-/// @param levels  m ≥ 1 α-levels above μ = 0 (the result has m + 1 cuts)
-/// @param model   a @ref ampc::fuzzy::FuzzyModel; `model(std::span<const Scalar> p)` returns
-///                a scalar, an Eigen vector or a sequence of K numbers (e.g. a simulated time
-///                series); it is called from several threads at once
-/// @param form    Reduced (monotone models) or General (any model)
-/// @param options threads, progress callback, evaluation limit
+/// @param params   n ≥ 1 parameters satisfying @ref ampc::fuzzy::FuzzyParameter
+///                 (e.g. `std::vector<TriangularFuzzyNumber<>>`), in the order the model
+///                 receives their values
+/// @param levels   m ≥ 1 α-levels above μ = 0 (the result has m + 1 cuts)
+/// @param model    a @ref ampc::fuzzy::FuzzyModel; `model(std::span<const Scalar> p)` returns
+///                 a scalar, an Eigen vector or a sequence of K numbers (e.g. a simulated time
+///                 series); it may be called from several threads at once
+/// @param form     Reduced (monotone models) or General (any model)
+/// @param options  progress callback, checkpoint, evaluation limit
+/// @param executor an @ref ampc::fuzzy::Executor
 /// @return status Success and K output fuzzy numbers, or the first problem found:
 ///         NoParameters, InvalidLevels, InvalidParameter (see failed_index), TooManyEvaluations,
 ///         EmptyOutput, InconsistentOutputSize, NonFiniteOutput, ModelException (see
-///         failed_index and failed_point), Cancelled, CallbackException.
-template <std::ranges::forward_range Params, typename Model>
+///         failed_index and failed_point), Cancelled, CallbackException, CheckpointIoError,
+///         CheckpointMismatch (see options.checkpoint->error()); RemoteResult in a process
+///         whose executor does not hold the results.
+template <std::ranges::forward_range Params, typename Model, Executor E>
 requires FuzzyParameter<std::ranges::range_value_t<Params>> &&
     FuzzyModel<Model, detail::parameter_scalar_t<Params>>
 [[nodiscard]] TransformationResult<detail::parameter_scalar_t<Params>> transformation_method(
     const Params& params, std::size_t levels, const Model& model, TransformationForm form,
-    const TransformationOptions& options = {}) {
+    const TransformationOptions& options, E& executor) {
   using Scalar = detail::parameter_scalar_t<Params>;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   TransformationResult<Scalar> result =
@@ -167,9 +184,20 @@ requires FuzzyParameter<std::ranges::range_value_t<Params>> &&
   if (!result) return result;
   TransformationSamples<Scalar>& s = result.samples;
 
-  const detail::EvaluationReport report =
-      detail::evaluate_grid(s, model, options.threads, options.progress);
+  const bool holds_results = executor.holds_results();
+  Checkpoint* checkpoint = holds_results ? options.checkpoint : nullptr;
+  detail::GridEvaluation<Scalar, Model> work(s, model, options.progress, checkpoint,
+                                             detail::section_key(s, options.checkpoint_label));
+  // Every process enters run(), even when prepare() leaves nothing to do: the others wait there.
+  if (holds_results) work.prepare();
+  executor.run(work);
+  if (!holds_results) {
+    result.status = FuzzyStatus::RemoteResult;
+    return result;
+  }
+  const detail::EvaluationReport report = work.report();
   result.evaluations = report.evaluations;
+  result.restored = report.restored;
   if (report.status != FuzzyStatus::Success) {
     result.status = report.status;
     if (report.failed_point != TransformationResult<Scalar>::npos) {
@@ -204,6 +232,17 @@ requires FuzzyParameter<std::ranges::range_value_t<Params>> &&
     result.outputs.emplace_back(std::move(cuts));
   }
   return result;
+}
+
+/// @ref transformation_method on a @ref ThreadExecutor with `options.threads` threads.
+template <std::ranges::forward_range Params, typename Model>
+requires FuzzyParameter<std::ranges::range_value_t<Params>> &&
+    FuzzyModel<Model, detail::parameter_scalar_t<Params>>
+[[nodiscard]] TransformationResult<detail::parameter_scalar_t<Params>> transformation_method(
+    const Params& params, std::size_t levels, const Model& model, TransformationForm form,
+    const TransformationOptions& options = {}) {
+  ThreadExecutor executor{options.threads};
+  return transformation_method(params, levels, model, form, options, executor);
 }
 
 }  // namespace ampc::fuzzy

@@ -1,21 +1,23 @@
 #pragma once
 /// @file
-/// Parallel evaluation of a model on the grid points of a transformation (internal).
+/// The evaluation of a model on the grid points of a transformation, as the work an executor
+/// runs (internal).
 
+#include <ampc/fuzzy/checkpoint.hpp>
 #include <ampc/fuzzy/fuzzy_model.hpp>
 #include <ampc/fuzzy/status.hpp>
 #include <ampc/fuzzy/transformation_samples.hpp>
 
-#include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <span>
-#include <system_error>
-#include <thread>
+#include <string_view>
 #include <vector>
 
 namespace ampc::fuzzy::detail {
@@ -23,138 +25,185 @@ namespace ampc::fuzzy::detail {
 /// What happened while evaluating the grid.
 struct EvaluationReport {
   FuzzyStatus status = FuzzyStatus::Success;
-  std::size_t evaluations = 0;
+  std::size_t evaluations = 0;  ///< model calls of this run
+  std::size_t restored = 0;     ///< points read from the checkpoint instead
   std::size_t failed_point = std::numeric_limits<std::size_t>::max();
 };
 
-/// Worker count for @p requested threads (0: all hardware threads) and @p work items.
-[[nodiscard]] inline std::size_t worker_count(unsigned requested, std::size_t work) noexcept {
-  std::size_t workers = requested != 0 ? requested : std::thread::hardware_concurrency();
-  return std::clamp<std::size_t>(workers, 1, std::max<std::size_t>(work, 1));
+/// The checkpoint section of the transformation @p s under @p label: its Scalar, form, levels
+/// and every parameter cut, so a record can only be read back into the grid it was made on.
+template <typename Scalar>
+[[nodiscard]] std::uint64_t section_key(const TransformationSamples<Scalar>& s,
+                                        std::string_view label) noexcept {
+  Fnv1a hash;
+  hash.add(std::as_bytes(std::span<const char>(label.data(), label.size())));
+  hash.add_value(sizeof(Scalar)).add_value(s.form).add_value(s.levels);
+  for (const FuzzyNumber<Scalar>& p : s.parameters) {
+    for (const Interval<Scalar>& cut : p.cuts()) hash.add_value(cut.lower).add_value(cut.upper);
+  }
+  return hash.value();
 }
 
-/// Evaluates @p model at every point of @p s into s.outputs (K × N), with @p threads workers
-/// (the calling thread is one of them). Point 0 runs first, alone, to learn K. Each point's
-/// output goes to its own column, so the outputs do not depend on the thread count or on which
-/// worker ran which point. After a failure at point f no point above f is started, while every
-/// point below f has already been handed out and is finished: the reported failure is the
-/// lowest failing point whatever the timing.
-/// @param progress called as progress(done, N) after every evaluation, serialized by a mutex;
-///                 returning false cancels the remaining evaluations.
+/// A @ref ampc::fuzzy::GridWork: evaluates @p model at the points of @p s into s.outputs
+/// (K × N). Each point's output goes to its own column, so the outputs do not depend on who
+/// evaluated which point or in what order. Points are handed out in ascending order and none
+/// above a failed one f, so every point below f is finished when the executor returns: the
+/// reported failure is the lowest failing point whatever the timing.
 template <typename Scalar, typename Model>
-[[nodiscard]] EvaluationReport evaluate_grid(
-    TransformationSamples<Scalar>& s, const Model& model, unsigned threads,
-    const std::function<bool(std::size_t, std::size_t)>& progress) {
-  const std::size_t n = s.num_parameters();
-  const std::size_t total = s.num_points();
-  std::vector<FuzzyStatus> point_status(total, FuzzyStatus::Success);
-  std::atomic<std::size_t> evaluations{0};
+class GridEvaluation {
+ public:
+  using scalar_type = Scalar;  ///< the output value type
+  /// progress(done, N) after every completed point, serialized; false cancels.
+  using Progress = std::function<bool(std::size_t, std::size_t)>;
 
-  // Model call plus checks; writes column p on success. Column storage exists once K is known
-  // (after point 0), which is when other workers start.
-  const auto evaluate = [&](std::size_t p, std::vector<Scalar>& x) -> FuzzyStatus {
-    for (std::size_t i = 0; i < n; ++i) x[i] = s.parameter_value(p, i);
-    evaluations.fetch_add(1, std::memory_order_relaxed);
-    const auto store = [&](const auto& y) {
-      const std::size_t size = output_size(y);
-      if (size == 0) return FuzzyStatus::EmptyOutput;
-      if (p == 0)
-        s.outputs.resize(static_cast<Eigen::Index>(size), static_cast<Eigen::Index>(total));
-      if (size != s.num_outputs()) return FuzzyStatus::InconsistentOutputSize;
-      for (std::size_t k = 0; k < size; ++k) {
-        const Scalar v = output_element<Scalar>(y, k);
-        if (!std::isfinite(v)) return FuzzyStatus::NonFiniteOutput;
-        s.outputs(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(p)) = v;
+  /// @param checkpoint may be null; @param section this transformation's key in it
+  GridEvaluation(TransformationSamples<Scalar>& s, const Model& model, const Progress& progress,
+                 Checkpoint* checkpoint, std::uint64_t section)
+      : s_(s), model_(model), progress_(progress), checkpoint_(checkpoint), section_(section) {}
+
+  /// In the process holding the results, before the executor runs: restores the checkpoint's
+  /// points, lists the missing ones and, when K is still unknown, evaluates the first of them
+  /// here alone to learn it. A checkpoint that is not open (its open() failed) stops the run
+  /// before anything is evaluated.
+  void prepare() {
+    if (checkpoint_ != nullptr && !checkpoint_->is_open()) {
+      stop(FuzzyStatus::CheckpointIoError);
+      return;
+    }
+    const std::size_t total = s_.num_points();
+    std::vector<bool> restored(total, false);
+    if (checkpoint_ != nullptr) {
+      for (const auto& [p, payload] : checkpoint_->section(section_)) {
+        const std::size_t k = payload.size() / sizeof(Scalar);
+        if (p >= total || k == 0 || payload.size() % sizeof(Scalar) != 0 ||
+            (s_.outputs.rows() != 0 && k != s_.num_outputs())) {
+          stop(checkpoint_->refuse(FuzzyStatus::CheckpointMismatch,
+                                   "has records that do not fit this transformation"));
+          return;
+        }
+        if (s_.outputs.rows() == 0) resize(k);
+        std::memcpy(s_.outputs.col(static_cast<Eigen::Index>(p)).data(), payload.data(),
+                    payload.size());
+        restored[p] = true;
+        ++restored_;
+      }
+    }
+    for (std::size_t p = 0; p < total; ++p) {
+      if (!restored[p]) pending_.push_back(p);
+    }
+    done_ = restored_;
+    if (s_.outputs.rows() == 0 && !pending_.empty()) {
+      std::vector<Scalar> y;
+      const std::size_t first = pending_[cursor_++];
+      const FuzzyStatus status = evaluate(first, y);
+      complete(first, status, y);
+    }
+  }
+
+  /// The next point to evaluate, or none (all handed out, a lower point failed, stopped).
+  [[nodiscard]] std::optional<std::size_t> next() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_reason_ != FuzzyStatus::Success || cursor_ >= pending_.size()) return std::nullopt;
+    const std::size_t p = pending_[cursor_];
+    if (p > lowest_failure_) return std::nullopt;
+    ++cursor_;
+    return p;
+  }
+
+  /// The model at point @p p into @p y: Success, EmptyOutput, NonFiniteOutput or
+  /// ModelException (the output size is checked by complete()).
+  [[nodiscard]] FuzzyStatus evaluate(std::size_t p, std::vector<Scalar>& y) const {
+    std::vector<Scalar> x(s_.num_parameters());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = s_.parameter_value(p, i);
+    const auto store = [&y](const auto& out) {
+      y.resize(output_size(out));
+      if (y.empty()) return FuzzyStatus::EmptyOutput;
+      for (std::size_t k = 0; k < y.size(); ++k) {
+        y[k] = output_element<Scalar>(out, k);
+        if (!std::isfinite(y[k])) return FuzzyStatus::NonFiniteOutput;
       }
       return FuzzyStatus::Success;
     };
 #if defined(__cpp_exceptions)
     try {
-      return store(model(std::span<const Scalar>(x)));
+      return store(model_(std::span<const Scalar>(x)));
     } catch (...) {
       return FuzzyStatus::ModelException;
     }
 #else
-    return store(model(std::span<const Scalar>(x)));
+    return store(model_(std::span<const Scalar>(x)));
 #endif
-  };
-
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  std::atomic<bool> stop{false};
-  FuzzyStatus stop_reason = FuzzyStatus::Success;  // guarded by progress_mutex
-  const auto report_progress = [&] {
-    const std::lock_guard<std::mutex> lock(progress_mutex);
-    ++done;
-    if (!progress || stop.load()) return;
-#if defined(__cpp_exceptions)
-    try {
-      if (!progress(done, total)) stop_reason = FuzzyStatus::Cancelled;
-    } catch (...) {
-      stop_reason = FuzzyStatus::CallbackException;
-    }
-#else
-    if (!progress(done, total)) stop_reason = FuzzyStatus::Cancelled;
-#endif
-    if (stop_reason != FuzzyStatus::Success) stop.store(true);
-  };
-
-  EvaluationReport report;
-  std::vector<Scalar> first_x(n);
-  point_status[0] = evaluate(0, first_x);
-  report_progress();
-  if (point_status[0] != FuzzyStatus::Success) {
-    report.status = point_status[0];
-    report.failed_point = 0;
-    report.evaluations = 1;
-    return report;
   }
 
-  std::atomic<std::size_t> next{1};
-  std::atomic<std::size_t> lowest_failure{std::numeric_limits<std::size_t>::max()};
-  const auto worker = [&] {
-    std::vector<Scalar> x(n);
-    for (;;) {
-      if (stop.load(std::memory_order_relaxed)) return;
-      const std::size_t p = next.fetch_add(1);
-      if (p >= total || p > lowest_failure.load()) return;
-      const FuzzyStatus status = evaluate(p, x);
-      point_status[p] = status;
-      if (status != FuzzyStatus::Success) {
-        std::size_t seen = lowest_failure.load();
-        while (p < seen && !lowest_failure.compare_exchange_weak(seen, p)) {
-        }
+  /// Records point @p p's outcome: its column (and checkpoint record) on success, else the
+  /// lowest failure; then the progress callback.
+  void complete(std::size_t p, FuzzyStatus status, std::span<const Scalar> y) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++evaluations_;
+    if (status == FuzzyStatus::Success) {
+      if (s_.outputs.rows() == 0) resize(y.size());
+      if (y.size() != s_.num_outputs()) status = FuzzyStatus::InconsistentOutputSize;
+    }
+    if (status == FuzzyStatus::Success) {
+      std::memcpy(s_.outputs.col(static_cast<Eigen::Index>(p)).data(), y.data(), y.size_bytes());
+      if (checkpoint_ != nullptr &&
+          checkpoint_->append(section_, p, std::as_bytes(y)) != FuzzyStatus::Success) {
+        stop(FuzzyStatus::CheckpointIoError);
       }
-      report_progress();
+    } else if (p < lowest_failure_) {
+      lowest_failure_ = p;
+      failure_status_ = status;
     }
-  };
-  {
-    std::vector<std::jthread> helpers;
-    const std::size_t workers = worker_count(threads, total - 1);
-    helpers.reserve(workers - 1);
+    ++done_;
+    if (!progress_ || stop_reason_ != FuzzyStatus::Success) return;
 #if defined(__cpp_exceptions)
     try {
-      for (std::size_t t = 1; t < workers; ++t) helpers.emplace_back(worker);
-    } catch (const std::system_error&) {
-      // The system would not start another thread: carry on with the ones that started.
+      if (!progress_(done_, s_.num_points())) stop(FuzzyStatus::Cancelled);
+    } catch (...) {
+      stop(FuzzyStatus::CallbackException);
     }
 #else
-    for (std::size_t t = 1; t < workers; ++t) helpers.emplace_back(worker);
+    if (!progress_(done_, s_.num_points())) stop(FuzzyStatus::Cancelled);
 #endif
-    worker();
-  }  // jthreads join here
+  }
 
-  report.evaluations = evaluations.load();
-  if (stop_reason != FuzzyStatus::Success) {
-    report.status = stop_reason;
+  /// The outcome, once the executor has returned.
+  [[nodiscard]] EvaluationReport report() const {
+    EvaluationReport report;
+    report.evaluations = evaluations_;
+    report.restored = restored_;
+    if (stop_reason_ != FuzzyStatus::Success) {
+      report.status = stop_reason_;
+    } else if (lowest_failure_ < s_.num_points()) {
+      report.status = failure_status_;
+      report.failed_point = lowest_failure_;
+    }
     return report;
   }
-  const std::size_t failed = lowest_failure.load();
-  if (failed < total) {
-    report.status = point_status[failed];
-    report.failed_point = failed;
+
+ private:
+  void resize(std::size_t outputs) {
+    s_.outputs.resize(static_cast<Eigen::Index>(outputs),
+                      static_cast<Eigen::Index>(s_.num_points()));
   }
-  return report;
-}
+  void stop(FuzzyStatus reason) noexcept {
+    if (stop_reason_ == FuzzyStatus::Success) stop_reason_ = reason;
+  }
+
+  TransformationSamples<Scalar>& s_;
+  const Model& model_;
+  const Progress& progress_;
+  Checkpoint* checkpoint_;
+  std::uint64_t section_;
+  std::mutex mutex_;  // guards everything below once the executor runs
+  std::vector<std::size_t> pending_;
+  std::size_t cursor_ = 0;
+  std::size_t done_ = 0;
+  std::size_t evaluations_ = 0;
+  std::size_t restored_ = 0;
+  std::size_t lowest_failure_ = std::numeric_limits<std::size_t>::max();
+  FuzzyStatus failure_status_ = FuzzyStatus::Success;
+  FuzzyStatus stop_reason_ = FuzzyStatus::Success;
+};
 
 }  // namespace ampc::fuzzy::detail
