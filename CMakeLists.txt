@@ -67,6 +67,18 @@ add_library(ampc::fuzzy ALIAS ampc_fuzzy)
 set_target_properties(ampc_fuzzy PROPERTIES EXPORT_NAME fuzzy)
 target_link_libraries(ampc_fuzzy INTERFACE ampc Threads::Threads)
 
+# ampc::fuzzy_mpi: the transformation method on the ranks of an MPI job, only where MPI is
+# installed (Debian: libopenmpi-dev openmpi-bin); nothing else depends on it.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_library(ampc_fuzzy_mpi INTERFACE)
+  add_library(ampc::fuzzy_mpi ALIAS ampc_fuzzy_mpi)
+  set_target_properties(ampc_fuzzy_mpi PROPERTIES EXPORT_NAME fuzzy_mpi)
+  target_link_libraries(ampc_fuzzy_mpi INTERFACE ampc_fuzzy MPI::MPI_CXX)
+else()
+  message(STATUS "ampc: MPI not found, no ampc::fuzzy_mpi (install libopenmpi-dev openmpi-bin)")
+endif()
+
 # ampc::sim: the Boost.Odeint part. Only users who simulate need Boost.
 find_package(Boost 1.74 QUIET)
 if(Boost_FOUND)
@@ -83,6 +95,9 @@ if(AMPC_INSTALL)
   set(AMPC_TARGETS ampc ampc_fuzzy)
   if(TARGET ampc_sim)
     list(APPEND AMPC_TARGETS ampc_sim)
+  endif()
+  if(TARGET ampc_fuzzy_mpi)
+    list(APPEND AMPC_TARGETS ampc_fuzzy_mpi)
   endif()
   install(TARGETS ${AMPC_TARGETS} EXPORT ampcTargets)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -12,7 +12,7 @@ file(GLOB AMPC_TEST_MODULES LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURC
      ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(module IN LISTS AMPC_TEST_MODULES)
   if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module}
-     OR module MATCHES "^(consumer|support|compile_fail|no_exceptions)$")
+     OR module MATCHES "^(consumer|support|compile_fail|no_exceptions|fuzzy_mpi)$")
     continue()
   endif()
   # The pendulum example's tests come with the example.
@@ -40,6 +40,26 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
   set_tests_properties(${module} PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The MPI executor on 2 ranks against the serial one (tests/fuzzy_mpi), when MPI is installed.
+if(TARGET ampc::fuzzy_mpi)
+  add_executable(ampc_test_fuzzy_mpi fuzzy_mpi/mpi_executor.cpp)
+  target_link_libraries(ampc_test_fuzzy_mpi PRIVATE ampc::fuzzy_mpi ampc_warnings)
+  # OpenMPI refuses to run as root (CI containers) and more ranks than cores without these.
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE ampc_mpiexec_version
+                  ERROR_QUIET)
+  if(ampc_mpiexec_version MATCHES "Open MPI|OpenRTE")
+    set(AMPC_MPIEXEC_TEST_FLAGS --allow-run-as-root --oversubscribe)
+  endif()
+  add_test(NAME fuzzy_mpi
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${AMPC_MPIEXEC_TEST_FLAGS}
+                   ${MPIEXEC_PREFLAGS} $<TARGET_FILE:ampc_test_fuzzy_mpi> ${MPIEXEC_POSTFLAGS})
+  set_tests_properties(fuzzy_mpi PROPERTIES TIMEOUT 120)
+else()
+  add_test(NAME fuzzy_mpi COMMAND sh -c
+           "echo 'fuzzy_mpi skipped: MPI not found (install libopenmpi-dev openmpi-bin)'; exit 77")
+  set_tests_properties(fuzzy_mpi PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Every relative link of README.md and docs/ resolves.
 add_test(NAME docs_links COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                                  -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.cmake)
@@ -51,6 +71,9 @@ endif()
 # Every public header compiles on its own.
 file(GLOB_RECURSE AMPC_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/ampc/*.hpp)
+if(NOT TARGET ampc::fuzzy_mpi)
+  list(FILTER AMPC_PUBLIC_HEADERS EXCLUDE REGEX "^ampc/fuzzy_mpi/")  # needs <mpi.h>
+endif()
 set(header_sources "")
 foreach(header IN LISTS AMPC_PUBLIC_HEADERS)
   string(MAKE_C_IDENTIFIER ${header} stem)
@@ -59,7 +82,8 @@ foreach(header IN LISTS AMPC_PUBLIC_HEADERS)
   list(APPEND header_sources ${source})
 endforeach()
 add_library(ampc_headers_self_contained OBJECT EXCLUDE_FROM_ALL ${header_sources})
-target_link_libraries(ampc_headers_self_contained PRIVATE ampc::sim ampc::fuzzy ampc_warnings)
+target_link_libraries(ampc_headers_self_contained PRIVATE ampc::sim ampc::fuzzy ampc_warnings
+                                                          $<TARGET_NAME_IF_EXISTS:ampc_fuzzy_mpi>)
 # Parsing is the check; code generation would add a third to its time (measured, GCC).
 target_compile_options(ampc_headers_self_contained PRIVATE -fsyntax-only)
 add_test(NAME headers_self_contained
