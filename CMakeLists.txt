@@ -75,6 +75,12 @@ if(MPI_CXX_FOUND)
   add_library(ampc::fuzzy_mpi ALIAS ampc_fuzzy_mpi)
   set_target_properties(ampc_fuzzy_mpi PROPERTIES EXPORT_NAME fuzzy_mpi)
   target_link_libraries(ampc_fuzzy_mpi INTERFACE ampc_fuzzy MPI::MPI_CXX)
+  # For our ctests: OpenMPI refuses to run as root (CI containers) and more ranks than cores.
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE ampc_mpiexec_version
+                  ERROR_QUIET)
+  if(ampc_mpiexec_version MATCHES "Open MPI|OpenRTE")
+    set(AMPC_MPIEXEC_TEST_FLAGS --allow-run-as-root --oversubscribe)
+  endif()
 else()
   message(STATUS "ampc: MPI not found, no ampc::fuzzy_mpi (install libopenmpi-dev openmpi-bin)")
 endif()

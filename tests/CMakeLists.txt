@@ -44,12 +44,6 @@ endforeach()
 if(TARGET ampc::fuzzy_mpi)
   add_executable(ampc_test_fuzzy_mpi fuzzy_mpi/mpi_executor.cpp)
   target_link_libraries(ampc_test_fuzzy_mpi PRIVATE ampc::fuzzy_mpi ampc_warnings)
-  # OpenMPI refuses to run as root (CI containers) and more ranks than cores without these.
-  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE ampc_mpiexec_version
-                  ERROR_QUIET)
-  if(ampc_mpiexec_version MATCHES "Open MPI|OpenRTE")
-    set(AMPC_MPIEXEC_TEST_FLAGS --allow-run-as-root --oversubscribe)
-  endif()
   add_test(NAME fuzzy_mpi
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${AMPC_MPIEXEC_TEST_FLAGS}
                    ${MPIEXEC_PREFLAGS} $<TARGET_FILE:ampc_test_fuzzy_mpi> ${MPIEXEC_POSTFLAGS})

@@ -82,8 +82,13 @@ void Parser::choice(const std::string& name, const std::vector<std::string>& nam
 }
 
 void Parser::directory(const std::string& name, std::string& target, const std::string& help) {
+  path(name, target, "DIR", help);
+}
+
+void Parser::path(const std::string& name, std::string& target, const std::string& type,
+                  const std::string& help) {
   app_->add_option(name, target, help)
-      ->type_name("DIR")
+      ->type_name(type)
       ->check(CLI::Validator(
           [](const std::string& value) { return value.empty() ? "must not be empty" : ""; }, "",
           "non-empty"))

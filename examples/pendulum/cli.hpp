@@ -104,6 +104,11 @@ class Parser {
   /// An output directory (not empty); --help shows the current value of @p target as default.
   void directory(const std::string& name, std::string& target, const std::string& help);
 
+  /// A path (not empty) that --help shows as @p type ("DIR", "FILE"), with the current value of
+  /// @p target as default.
+  void path(const std::string& name, std::string& target, const std::string& type,
+            const std::string& help);
+
   /// A flag without a value.
   void flag(const std::string& name, bool& target, const std::string& help);
 

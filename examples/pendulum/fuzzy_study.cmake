@@ -5,6 +5,11 @@ add_executable(pendulum_fuzzy pendulum_fuzzy.cpp)
 target_link_libraries(pendulum_fuzzy PRIVATE pendulum_controllers pendulum_programs ampc::fuzzy
                                              ampc_warnings)
 add_dependencies(ampc_demo pendulum_fuzzy)
+# --executor mpi where MPI is installed (ampc::fuzzy_mpi); without it the option says so.
+if(TARGET ampc::fuzzy_mpi)
+  target_link_libraries(pendulum_fuzzy PRIVATE ampc::fuzzy_mpi)
+  target_compile_definitions(pendulum_fuzzy PRIVATE AMPC_FUZZY_HAVE_MPI)
+endif()
 
 # A short study (all three studies, m = 2, 1 s per run) must run through and write its CSV
 # files.
@@ -12,6 +17,29 @@ add_test(NAME pendulum_fuzzy_short
          COMMAND pendulum_fuzzy --study all --levels 2 --duration 1
                  --out ${CMAKE_CURRENT_BINARY_DIR}/fuzzy_short)
 set_tests_properties(pendulum_fuzzy_short PROPERTIES TIMEOUT 300)
+# A tiny robustness study (m = 1, three fuzzy parameters, 0.5 s: 9 runs per controller) on
+# 2 MPI ranks writes byte for byte what the serial run writes; killed part-way and resumed from
+# its checkpoint it writes the same again (check_fuzzy_runs.cmake).
+set(ampc_tiny_study --study,robustness,--levels,1,--parameters,3,--duration,0.5)
+if(TARGET ampc::fuzzy_mpi)
+  string(REPLACE ";" "," ampc_mpiexec
+         "${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};2;${AMPC_MPIEXEC_TEST_FLAGS};${MPIEXEC_PREFLAGS}")
+  add_test(NAME pendulum_fuzzy_mpi
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_fuzzy> -DMODE=mpi
+                   -DARGUMENTS=${ampc_tiny_study} -DMPIEXEC=${ampc_mpiexec}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzzy_mpi
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fuzzy_runs.cmake)
+else()
+  add_test(NAME pendulum_fuzzy_mpi COMMAND sh -c
+           "echo 'pendulum_fuzzy_mpi skipped: MPI not found (install libopenmpi-dev openmpi-bin)'; exit 77")
+  set_tests_properties(pendulum_fuzzy_mpi PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+set_tests_properties(pendulum_fuzzy_mpi PROPERTIES TIMEOUT 120)
+add_test(NAME pendulum_fuzzy_resume
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_fuzzy> -DMODE=resume
+                 -DARGUMENTS=${ampc_tiny_study} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzzy_resume
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fuzzy_runs.cmake)
+set_tests_properties(pendulum_fuzzy_resume PROPERTIES TIMEOUT 120)
 # Wrong arguments exit 2 with the usage and the accepted range, an unwritable --out exits 1
 # before any simulation (check_arguments.cmake).
 add_test(NAME pendulum_fuzzy_arguments
