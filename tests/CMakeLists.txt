@@ -47,7 +47,9 @@ if(TARGET ampc::fuzzy_mpi)
   add_test(NAME fuzzy_mpi
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${AMPC_MPIEXEC_TEST_FLAGS}
                    ${MPIEXEC_PREFLAGS} $<TARGET_FILE:ampc_test_fuzzy_mpi> ${MPIEXEC_POSTFLAGS})
-  set_tests_properties(fuzzy_mpi PROPERTIES TIMEOUT 120)
+  # Under the asan preset: OpenMPI's own allocations outlive MPI_Finalize (LeakSanitizer would
+  # fail every rank); address and UB checks stay on.
+  set_tests_properties(fuzzy_mpi PROPERTIES TIMEOUT 120 ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
 else()
   add_test(NAME fuzzy_mpi COMMAND sh -c
            "echo 'fuzzy_mpi skipped: MPI not found (install libopenmpi-dev openmpi-bin)'; exit 77")
