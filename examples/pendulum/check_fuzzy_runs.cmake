@@ -91,7 +91,8 @@ foreach(case IN ITEMS "truncated.ckpt|truncated record" "text.ckpt|not an ampc f
   string(FIND "${err}" "${WORK_DIR}/${file}" names_file)
   string(FIND "${err}" "${expected}" says_why)
   if(NOT code EQUAL 1 OR names_file LESS 0 OR says_why LESS 0)
-    message(FATAL_ERROR "${file}: exit ${code}, expected 1 naming the file and '${expected}':\n${err}")
+    message(FATAL_ERROR
+            "${file}: exit ${code}, expected 1 naming the file and '${expected}':\n${err}")
   endif()
 endforeach()
 message(STATUS "truncated, non-checkpoint and foreign checkpoints refused")

@@ -22,8 +22,9 @@ set_tests_properties(pendulum_fuzzy_short PROPERTIES TIMEOUT 300)
 # its checkpoint it writes the same again (check_fuzzy_runs.cmake).
 set(ampc_tiny_study --study,robustness,--levels,1,--parameters,3,--duration,0.5)
 if(TARGET ampc::fuzzy_mpi)
-  string(REPLACE ";" "," ampc_mpiexec
-         "${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};2;${AMPC_MPIEXEC_TEST_FLAGS};${MPIEXEC_PREFLAGS}")
+  set(ampc_mpiexec ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${AMPC_MPIEXEC_TEST_FLAGS}
+                   ${MPIEXEC_PREFLAGS})
+  string(REPLACE ";" "," ampc_mpiexec "${ampc_mpiexec}")
   add_test(NAME pendulum_fuzzy_mpi
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_fuzzy> -DMODE=mpi
                    -DARGUMENTS=${ampc_tiny_study} -DMPIEXEC=${ampc_mpiexec}
@@ -31,7 +32,7 @@ if(TARGET ampc::fuzzy_mpi)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fuzzy_runs.cmake)
 else()
   add_test(NAME pendulum_fuzzy_mpi COMMAND sh -c
-           "echo 'pendulum_fuzzy_mpi skipped: MPI not found (install libopenmpi-dev openmpi-bin)'; exit 77")
+           "echo 'pendulum_fuzzy_mpi skipped: MPI not found (libopenmpi-dev openmpi-bin)'; exit 77")
   set_tests_properties(pendulum_fuzzy_mpi PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 set_tests_properties(pendulum_fuzzy_mpi PROPERTIES TIMEOUT 120)

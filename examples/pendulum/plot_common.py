@@ -31,16 +31,23 @@ CONTROLLERS = [("mpc", "MPC", "tab:blue"), ("adaptive", "adaptive MPC", "tab:red
 SPARE_COLORS = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 
 
+def controller_styles(keys):
+    """[(key, label, colour)] of the controllers named in keys: the known ones in the paper's
+    order with their own colours, then the others sorted by name."""
+    keys = set(keys)
+    known = [(key, label, color) for key, label, color in CONTROLLERS if key in keys]
+    others = sorted(keys - {key for key, _, _ in CONTROLLERS})
+    return known + [(key, key, SPARE_COLORS[i % len(SPARE_COLORS)])
+                    for i, key in enumerate(others)]
+
+
 def controller_files(directory, prefix):
-    """[(key, label, colour, path)] of every DIR/<prefix><controller>.csv: the known controllers
-    in the paper's order with their own colours, then the others sorted by name."""
+    """[(key, label, colour, path)] of every DIR/<prefix><controller>.csv, in the order of
+    controller_styles."""
     start = os.path.join(directory, prefix)
     paths = {path[len(start):-len(".csv")]: path
              for path in glob.glob(glob.escape(start) + "*.csv")}
-    known = [(key, label, color, paths[key]) for key, label, color in CONTROLLERS if key in paths]
-    others = sorted(set(paths) - {key for key, _, _ in CONTROLLERS})
-    return known + [(key, key, SPARE_COLORS[i % len(SPARE_COLORS)], paths[key])
-                    for i, key in enumerate(others)]
+    return [(key, label, color, paths[key]) for key, label, color in controller_styles(paths)]
 
 
 def save(fig, path, dpi):

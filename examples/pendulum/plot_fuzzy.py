@@ -10,6 +10,9 @@ adaptive-dr) and writes
   fuzzy_pulse.png       fuzzy-valued sphere position r_x and cart position x_c (Figure 5)
   fuzzy_added_mass.png  fuzzy-valued quadratic tracking error e_r (Figure 9)
   fuzzy_mismatch.png    fuzzy-valued e_r with the plant's rod length (1 + F) x the model's
+  fuzzy_robustness.png  the robustness study (fuzzy_robustness.csv and
+                        fuzzy_robustness_influence.csv): per measure the membership functions
+                        of every controller and each parameter's influence share as bars
 Every α-cut [lo, hi] at level μ is drawn as a translucent band, so the colour deepens towards
 μ = 1; the line is the nominal run (μ = 1). Needs matplotlib (Debian's
 python3-matplotlib); a python3 without it hands over to /usr/bin/python3 (plot_common.py).
@@ -20,7 +23,8 @@ import os
 import re
 import sys
 
-from plot_common import controller_files, plt, report, save  # first: it checks for matplotlib
+# plot_common first: it checks for matplotlib.
+from plot_common import controller_files, controller_styles, plt, report, save
 from matplotlib.patches import Patch  # noqa: E402
 
 COLUMN = re.compile(r"^(?P<signal>.+)_(?P<side>lo|hi)_mu(?P<mu>[0-9.e+-]+)$")
@@ -92,6 +96,53 @@ def plot_study(directory, image_dir, study, panels, filename, title, per_control
     return save(fig, os.path.join(image_dir, filename), dpi=110)
 
 
+# The robustness study's measures: CSV name, axis label, scale from SI units.
+ROBUSTNESS_MEASURES = [("rms e_r", "rms e_r [cm²]", 1e4),
+                       ("max deflection", "max deflection [cm]", 100.0)]
+
+
+def read_rows(path):
+    with open(path, newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def plot_robustness(directory, image_dir):
+    """Per measure: the fuzzy measure of every controller (membership μ over its value, from the
+    α-cuts) and a bar per controller and parameter with the parameter's influence share."""
+    cuts_path = os.path.join(directory, "fuzzy_robustness.csv")
+    influence_path = os.path.join(directory, "fuzzy_robustness_influence.csv")
+    if not (os.path.exists(cuts_path) and os.path.exists(influence_path)):
+        return None
+    cuts = read_rows(cuts_path)
+    influence = read_rows(influence_path)
+    styles = controller_styles({row["controller"] for row in cuts})
+    parameters = list(dict.fromkeys(row["parameter"] for row in influence))
+    rows = len(ROBUSTNESS_MEASURES)
+    fig, axes = plt.subplots(rows, 2, figsize=(12, 3.6 * rows), squeeze=False)
+    bar = 0.8 / max(len(styles), 1)
+    for (measure, label, scale), (membership, bars) in zip(ROBUSTNESS_MEASURES, axes):
+        for index, (key, name, color) in enumerate(styles):
+            levels = sorted((float(r["mu"]), float(r["lo"]), float(r["hi"])) for r in cuts
+                            if r["controller"] == key and r["measure"] == measure)
+            x = [lo * scale for _, lo, _ in levels] + [hi * scale for _, _, hi in reversed(levels)]
+            mu = [m for m, _, _ in levels] + [m for m, _, _ in reversed(levels)]
+            membership.plot(x, mu, color=color, label=name)
+            shares = {r["parameter"]: float(r["share"]) for r in influence
+                      if r["controller"] == key and r["measure"] == measure}
+            positions = [i + (index - (len(styles) - 1) / 2) * bar for i in range(len(parameters))]
+            bars.bar(positions, [100 * shares.get(p, 0.0) for p in parameters], width=bar,
+                     color=color, label=name)
+        membership.set(xlabel=label, ylabel="membership μ", ylim=(0, 1.05))
+        membership.grid(True, alpha=0.3)
+        bars.set_xticks(range(len(parameters)), parameters, fontsize=8)
+        bars.set(ylabel=f"influence share on {measure} [%]")
+        bars.grid(True, axis="y", alpha=0.3)
+    axes[0][0].legend(fontsize=8, loc="best")
+    fig.suptitle("robustness: circle with the added mass and a pulse, fuzzy rig parameters",
+                 fontsize=10)
+    return save(fig, os.path.join(image_dir, "fuzzy_robustness.png"), dpi=110)
+
+
 def main(argv):
     if len(argv) > 3 or any(a in ("-h", "--help") for a in argv[1:]):
         print(__doc__, file=sys.stderr)
@@ -113,6 +164,7 @@ def main(argv):
                    "fuzzy_mismatch.png",
                    "circle, plant rod length (1 + F) × the model's, F = ⟨−0.15, 0, 0.15⟩",
                    per_controller=True, floor=1e-3),
+        plot_robustness(directory, image_dir),
     ]
     return report(written, f"no fuzzy_*.csv files in {directory}")
 
