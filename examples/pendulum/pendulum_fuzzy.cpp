@@ -702,7 +702,7 @@ int run_robustness(const Options& options, fz::TransformationForm form, Session<
   }
   cuts.close();
   influence.close();
-  std::printf("\n%-11s %9s %6s %8s %12s\n", "", "unsolved", "runs", "wall", "per run");
+  std::printf("\n%-11s %9s %6s %8s %12s\n", "", "unsolved", "runs", "wall", "wall/run");
   for (const Row& row : rows) {
     const double unsolved = row.result.outputs.back().support().upper;
     std::printf("%-11s %9.0f %6zu %7.2fs %10.1fms\n", pendulum::to_string(row.kind), unsolved,
