@@ -97,9 +97,10 @@ class Checkpoint {
       return write_checksummed(header, detail::Fnv1a().add(header));
     }
     std::ifstream in(path, std::ios::binary);
+    if (!in) return fail(FuzzyStatus::CheckpointIoError, "cannot be read");
     const std::vector<char> text((std::istreambuf_iterator<char>(in)),
                                  std::istreambuf_iterator<char>());
-    if (!in.eof() && in.fail()) return fail(FuzzyStatus::CheckpointIoError, "cannot be read");
+    if (in.bad()) return fail(FuzzyStatus::CheckpointIoError, "cannot be read");
     const FuzzyStatus read = parse(std::as_bytes(std::span<const char>(text)));
     if (read != FuzzyStatus::Success) return read;
     file_.reset(std::fopen(path.c_str(), "ab"));

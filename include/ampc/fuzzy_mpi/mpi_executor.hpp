@@ -38,11 +38,12 @@ class Environment {
       MPI_Query_thread(&provided_);
     }
   }
+  /// Finalizes MPI if this object initialized it.
   ~Environment() {
     if (owner_) MPI_Finalize();
   }
-  Environment(const Environment&) = delete;
-  Environment& operator=(const Environment&) = delete;
+  Environment(const Environment&) = delete;             ///< one per program
+  Environment& operator=(const Environment&) = delete;  ///< one per program
 
   /// The thread level MPI provides (MPI_THREAD_SINGLE … MPI_THREAD_MULTIPLE).
   [[nodiscard]] int thread_level() const noexcept { return provided_; }
