@@ -124,8 +124,9 @@ class MpiExecutor {
   }
 
   // Rank 0: hands out points, receives results; its helper thread drains the same work. The
-  // main thread polls (MPI_Iprobe, then a short sleep) rather than blocking in MPI_Recv, whose
-  // busy-wait would take a core from the helper thread.
+  // main thread polls (MPI_Iprobe, then 1 ms of sleep; two points in flight per rank hide that
+  // latency) rather than blocking in MPI_Recv, whose busy-wait would take a core from the
+  // helper thread.
   template <GridWork W>
   void dispatch(W& work) const {
     using Scalar = typename W::scalar_type;
@@ -158,7 +159,7 @@ class MpiExecutor {
       MPI_Status status;
       MPI_Iprobe(MPI_ANY_SOURCE, result_tag, comm_, &arrived, &status);
       if (arrived == 0) {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
       int bytes = 0;
