@@ -46,9 +46,9 @@ set_tests_properties(pendulum_fuzzy_resume PROPERTIES TIMEOUT 120)
 add_test(NAME pendulum_fuzzy_arguments
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:pendulum_fuzzy> -DNAME=pendulum_fuzzy
                  -DVERSION=${PROJECT_VERSION}
-                 "-DBAD_ARGUMENTS=--levels,5;--study,circle;--study,pulse,--levels,0;--study,pulse,--levels,2.5;--study,pulse,--threads,-1;--study,pulse,--controller,pid;--study,pulse,--duration,0;--study,pulse,--frobnicate,1;--study,pulse,--levels;--study,mismatch,--levels,0;--study,pulse,stray"
+                 "-DBAD_ARGUMENTS=--levels,5;--study,circle;--study,pulse,--levels,0;--study,pulse,--levels,2.5;--study,pulse,--threads,-1;--study,pulse,--controller,pid;--study,pulse,--duration,0;--study,pulse,--frobnicate,1;--study,pulse,--levels;--study,mismatch,--levels,0;--study,pulse,stray;--study,pulse,--executor,gpu;--study,robustness,--parameters,7;--study,robustness,--form,exact;--study,pulse,--checkpoint"
                  "-DBAD_MESSAGES=--levels,5|--study is required;--study,pulse,--frobnicate,1|unknown option --frobnicate;--study,pulse,stray|unexpected positional argument 'stray';--study,pulse,--levels,2.5|--levels must be an integer in [1, 100], got 2.5;--study,pulse,--threads,-1|--threads must be an integer in [0, 1024], got -1;--study,pulse,--duration,nan|--duration must be in [0.01, 3600], got nan;--study,pulse,--duration,0|--duration must be in [0.01, 3600], got 0"
-                 "-DHELP_TEXTS=an integer in [1, 100];an integer in [0, 1024];in [0.01, 3600]"
+                 "-DHELP_TEXTS=an integer in [1, 100];an integer in [0, 1024];in [0.01, 3600];--executor TEXT:{serial,threads,mpi};--checkpoint FILE;robustness;an integer in [1, 6]"
                  -DOUT_ARGUMENTS=--study,pulse -DLONG_ARGUMENTS=--study,all,--levels,50
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_arguments.cmake)
