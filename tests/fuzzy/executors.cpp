@@ -5,6 +5,11 @@
 
 #include <doctest/doctest.h>
 
+// Only ampc::fuzzy_mpi's header includes MPI; the fuzzy module never does.
+#if defined(MPI_VERSION) || defined(OMPI_MPI_H)
+#error "<ampc/fuzzy/fuzzy.hpp> includes <mpi.h>"
+#endif
+
 #include <atomic>
 #include <cmath>
 #include <cstddef>
