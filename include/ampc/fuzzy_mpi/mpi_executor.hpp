@@ -101,6 +101,7 @@ class MpiExecutor {
  private:
   enum Tag : int { point_tag = 1, stop_tag = 2, result_tag = 3 };
   static constexpr int in_flight = 2;  // points per rank awaiting evaluation
+  static constexpr std::chrono::milliseconds poll_interval{1};  // hidden by in_flight
 
   // Ranks > 0: evaluate the points rank 0 sends until it says stop. A result message is
   // [point, status, K values' bytes].
@@ -111,8 +112,17 @@ class MpiExecutor {
     std::vector<std::byte> message;
     for (;;) {
       std::uint64_t point = 0;
+      MPI_Request request;
+      MPI_Irecv(&point, 1, MPI_UINT64_T, 0, MPI_ANY_TAG, comm_, &request);
+      // Test and sleep rather than MPI_Recv's busy-wait: on a shared node a rank waiting for
+      // rank 0 would otherwise burn the core rank 0's threads need.
       MPI_Status status;
-      MPI_Recv(&point, 1, MPI_UINT64_T, 0, MPI_ANY_TAG, comm_, &status);
+      int arrived = 0;
+      MPI_Test(&request, &arrived, &status);
+      while (arrived == 0) {
+        std::this_thread::sleep_for(poll_interval);
+        MPI_Test(&request, &arrived, &status);
+      }
       if (status.MPI_TAG == stop_tag) return;
       const auto outcome = static_cast<std::uint64_t>(work.evaluate(point, y));
       message.resize(2 * sizeof(std::uint64_t) + y.size() * sizeof(Scalar));
@@ -159,7 +169,7 @@ class MpiExecutor {
       MPI_Status status;
       MPI_Iprobe(MPI_ANY_SOURCE, result_tag, comm_, &arrived, &status);
       if (arrived == 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        std::this_thread::sleep_for(poll_interval);
         continue;
       }
       int bytes = 0;
