@@ -594,16 +594,23 @@ class RobustnessModel {
   double duration_;
 };
 
-// The robustness study: per controller the fuzzy measures and each parameter's influence, in
-// fuzzy_robustness.csv (the α-cuts), fuzzy_robustness_influence.csv and a table.
-template <fz::Executor E>
-int run_robustness(const Options& options, fz::TransformationForm form, Session<E>& session) {
+// The robustness study's parameters: the first options.parameters fuzzy, the others crisp at
+// their peak.
+std::vector<fz::TriangularFuzzyNumber<>> robustness_fuzzy_parameters(const Options& options) {
   std::vector<fz::TriangularFuzzyNumber<>> params;
   for (std::size_t i = 0; i < robustness_parameters.size(); ++i) {
     const RobustnessParameter& p = robustness_parameters[i];
     params.push_back(i < options.parameters ? fz::TriangularFuzzyNumber<>(p.left, p.peak, p.right)
                                             : fz::TriangularFuzzyNumber<>(p.peak, p.peak, p.peak));
   }
+  return params;
+}
+
+// The robustness study: per controller the fuzzy measures and each parameter's influence, in
+// fuzzy_robustness.csv (the α-cuts), fuzzy_robustness_influence.csv and a table.
+template <fz::Executor E>
+int run_robustness(const Options& options, fz::TransformationForm form, Session<E>& session) {
+  const std::vector<fz::TriangularFuzzyNumber<>> params = robustness_fuzzy_parameters(options);
   const double duration = options.duration.value_or(6.0);
   const bool output = session.executor.holds_results();
   const std::filesystem::path out(options.out);
@@ -752,12 +759,8 @@ int run(const Options& options, E& executor, const char* executor_name) {
       total += fz::count_evaluations(parameter, options.levels, form).value;
     }
     if (options.robustness) {
-      std::vector<fz::TriangularFuzzyNumber<>> params;
-      for (std::size_t i = 0; i < robustness_parameters.size(); ++i) {
-        const RobustnessParameter& p = robustness_parameters[i];
-        params.emplace_back(p.left, p.peak, i < options.parameters ? p.right : p.peak);
-      }
-      total += fz::count_evaluations(params, options.levels, form).value;
+      total +=
+          fz::count_evaluations(robustness_fuzzy_parameters(options), options.levels, form).value;
     }
     progress.emplace(total * options.controllers.size());
     session.progress = &*progress;
