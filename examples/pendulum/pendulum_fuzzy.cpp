@@ -449,7 +449,7 @@ fz::TransformationResult<double> transform(Session<E>& session, const Params& pa
   return result;
 }
 
-// Reports a failed transformation on stderr; @p describe names the failing point.
+// Reports a failed transformation on stderr; @p point names the failing point ("" if none).
 void report_failure(const char* study, pendulum::ControllerKind kind,
                     const fz::TransformationResult<double>& result, const std::string& point) {
   std::fprintf(stderr, "pendulum_fuzzy: %s study, %s: %s%s\n", study, pendulum::to_string(kind),
