@@ -36,19 +36,25 @@ class Cholesky {
   bool compute(const MatrixType& m) noexcept {
     ok_ = false;
     if constexpr (simd) {
-      // Right-looking on whole fixed-size columns: once column j is final it is subtracted from
-      // every later column. Those updates are independent of each other (a left-looking column
-      // is one dependent chain of multiply-adds) and fully unrolled packets (≈ 2.5× faster at
-      // N = 20 with AVX-512 than runtime-length segments), for 3× the multiply-adds of the
-      // triangle. The upper triangle is scratch, cleared as each column becomes final.
-      l_ = m;
+      // Left-looking on whole fixed-size columns: column j is m(:, j) − Σ_{k<j} L(j, k) L(:, k)
+      // (rows above j discarded), summed in two independent accumulators so that the
+      // multiply-adds are not one dependent chain. Fully unrolled packets beat runtime-length
+      // segments (≈ 1.5× at N = 20 with AVX-512) for 3× the multiply-adds of the triangle.
       for (int j = 0; j < N; ++j) {
-        const Scalar diagonal = pivot_root(j, l_(j, j));
+        Vector<N, Scalar> even = m.col(j);
+        Vector<N, Scalar> odd = Vector<N, Scalar>::Zero();
+        int k = 0;
+        for (; k + 1 < j; k += 2) {
+          even -= l_(j, k) * l_.col(k);
+          odd -= l_(j, k + 1) * l_.col(k + 1);
+        }
+        if (k < j) even -= l_(j, k) * l_.col(k);
+        even += odd;
+        const Scalar diagonal = pivot_root(j, even(j));
         if (!(diagonal > Scalar(0))) return false;
-        l_.col(j) *= inverse_diagonal_(j);
+        l_.col(j) = even * inverse_diagonal_(j);
         l_.col(j).head(j).setZero();
         l_(j, j) = diagonal;
-        for (int k = j + 1; k < N; ++k) l_.col(k) -= l_(k, j) * l_.col(j);
       }
     } else {
       // Scalar targets (a Cortex-M FPU): left-looking on the column segments below the
