@@ -120,51 +120,29 @@ void BM_FullCycleAdaptiveDr(benchmark::State& state) {
       state, ControllerKind::AdaptiveDisturbanceRejection);
 }
 
-// float against double for the mpc cycle (KalmanFilter + LinearMpc at the pendulum sizes,
-// the same tuning), replaying the pulse measurements.
+// float against double for the mpc cycle (the example's nominal controller, KalmanFilter +
+// LinearMpc at the pendulum sizes, in Scalar: the float instance is the one the embedded
+// firmware runs), replaying the pulse measurements.
 template <typename Scalar>
 void BM_MpcCycleScalar(benchmark::State& state) {
   const auto model = pendulum::make_prediction_model(pendulum::Parameters{});
-  const auto& sys = model.value.discrete;
-  ampc::DiscreteStateSpace<4, 2, 2, Scalar> cast;
-  cast.A = sys.A.template cast<Scalar>();
-  cast.B = sys.B.template cast<Scalar>();
-  cast.C = sys.C.template cast<Scalar>();
-  cast.D = sys.D.template cast<Scalar>();
-  const pendulum::MpcTuning t = pendulum::paper_tuning();
-  ampc::MpcTuning<2, 2, Scalar> tuning;
-  tuning.Q = t.Q.cast<Scalar>();
-  tuning.R = t.R.cast<Scalar>();
-  tuning.input_limits.u_min = t.input_limits.u_min.cast<Scalar>();
-  tuning.input_limits.u_max = t.input_limits.u_max.cast<Scalar>();
-  tuning.input_limits.du_min = t.input_limits.du_min.cast<Scalar>();
-  tuning.input_limits.du_max = t.input_limits.du_max.cast<Scalar>();
-  const pendulum::EstimatorTuning e;
-  const ampc::Matrix<4, 4, Scalar> q =
-      ampc::Vector<4, Scalar>(Scalar(e.position_variance), Scalar(e.position_variance),
-                              Scalar(e.rate_variance), Scalar(e.rate_variance))
-          .asDiagonal();
-  const ampc::Matrix<2, 2, Scalar> r =
-      Scalar(e.measurement_variance) * ampc::Matrix<2, 2, Scalar>::Identity();
-  const std::vector<CycleInput> inputs = recorded_inputs(ControllerKind::Mpc, 1);
-  using Mpc =
-      ampc::LinearMpc<4, 2, 2, pendulum::prediction_horizon, pendulum::control_horizon, Scalar>;
-  const auto mpc = std::make_unique<Mpc>();
-  ampc::KalmanFilter<4, 2, 2, Scalar> filter;
-  if (mpc->configure(cast, tuning) != ampc::MpcStatus::Success ||
-      !ampc::succeeded(filter.configure(cast, q, r)) ||
-      !ampc::succeeded(filter.reset(ampc::Vector<4, Scalar>::Zero(), Scalar(10) * q))) {
+  if (!model) {
+    state.SkipWithError("prediction model failed");
+    return;
+  }
+  const auto controller = std::make_unique<pendulum::BasicNominalController<Scalar>>(
+      pendulum::cast_model<Scalar>(model.value.discrete), pendulum::ControllerSettings{});
+  if (!controller->ok()) {
     state.SkipWithError("setup failed");
     return;
   }
-  ampc::Vector<2, Scalar> u_prev = ampc::Vector<2, Scalar>::Zero();
+  const std::vector<CycleInput> inputs = recorded_inputs(ControllerKind::Mpc, 1);
+  pendulum::BasicControlDecision<Scalar> decision;
   std::size_t k = 0;
   for (auto _ : state) {
     const CycleInput& in = inputs[k++ % inputs.size()];
-    static_cast<void>(filter.step(in.y.cast<Scalar>(), u_prev));
-    const auto& answer = mpc->step(filter.state(), in.preview.cast<Scalar>(), u_prev);
-    u_prev = answer.u;
-    benchmark::DoNotOptimize(u_prev);
+    controller->step(in.y.cast<Scalar>(), in.preview.cast<Scalar>(), decision);
+    benchmark::DoNotOptimize(decision.u);
   }
 }
 
