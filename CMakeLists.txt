@@ -146,12 +146,31 @@ if(AMPC_BUILD_TESTS OR AMPC_BUILD_EXAMPLES OR AMPC_BUILD_BENCHMARKS OR AMPC_BUIL
   enable_testing()
 endif()
 # API reference: `--target docs` (HTML in <build>/docs/html); undocumented public entities fail.
-find_package(Doxygen QUIET)
-if(DOXYGEN_FOUND AND AMPC_IS_TOP_LEVEL)
-  set(DOXYGEN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/docs)
-  configure_file(docs/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
-  add_custom_target(docs COMMAND Doxygen::doxygen ${PROJECT_BINARY_DIR}/Doxyfile
-                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} COMMENT "Doxygen API reference" VERBATIM)
+# Its main page is README.md. Every top-level build tree has the target; without Doxygen it fails
+# with the package to install.
+if(AMPC_IS_TOP_LEVEL)
+  find_package(Doxygen QUIET)
+  if(DOXYGEN_FOUND)
+    set(DOXYGEN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/docs)
+    # The main page is README.md with its relative links made absolute: Doxygen would take a link
+    # to docs/*.md for a reference to a page of its own and fail on it.
+    file(READ README.md ampc_readme)
+    string(REGEX REPLACE "\\]\\(([^):#]+)\\)" "](file://${PROJECT_SOURCE_DIR}/\\1)" ampc_readme
+           "${ampc_readme}")
+    set(DOXYGEN_MAIN_PAGE ${PROJECT_BINARY_DIR}/doxygen_main_page.md)
+    file(WRITE ${DOXYGEN_MAIN_PAGE} "${ampc_readme}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS README.md)
+    configure_file(docs/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
+    add_custom_target(docs COMMAND Doxygen::doxygen ${PROJECT_BINARY_DIR}/Doxyfile
+                      COMMAND ${CMAKE_COMMAND} -E echo
+                              "API reference: ${PROJECT_BINARY_DIR}/docs/html/index.html"
+                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} COMMENT "Doxygen API reference"
+                      VERBATIM)
+  else()
+    add_custom_target(docs COMMAND ${CMAKE_COMMAND} -E echo
+                              "docs: Doxygen was not found (Debian: apt-get install doxygen; then configure again)"
+                      COMMAND ${CMAKE_COMMAND} -E false VERBATIM)
+  endif()
 endif()
 
 if(AMPC_BUILD_TESTS)

@@ -50,10 +50,22 @@ target_compile_definitions(pendulum_programs PRIVATE AMPC_VERSION="${PROJECT_VER
 add_executable(pendulum_demo pendulum_demo.cpp)
 target_link_libraries(pendulum_demo PRIVATE pendulum_controllers pendulum_programs ampc_warnings)
 add_dependencies(ampc_demo pendulum_demo)
-add_test(NAME pendulum_demo
-         COMMAND pendulum_demo --scenario all --controller all
-                 --out ${CMAKE_CURRENT_BINARY_DIR}/pendulum_results)
-set_tests_properties(pendulum_demo PROPERTIES LABELS demo TIMEOUT 300)
+
+# What the demo workflow shows (run_demo.cmake): the table on stdout, the fuzzy study, and the
+# CSVs and figures in build/<preset>/demo; a build target, so that the table is printed as the
+# programs write it rather than inside ctest's log. The workflow's test step checks the files.
+set(AMPC_DEMO_DIR ${PROJECT_BINARY_DIR}/demo)
+add_custom_target(demo_run
+  COMMAND ${CMAKE_COMMAND} -DMODE=run -DDEMO=$<TARGET_FILE:pendulum_demo>
+          -DFUZZY=$<TARGET_FILE:pendulum_fuzzy> -DPYTHON=${AMPC_PLOT_PYTHON}
+          -DSCRIPTS=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${AMPC_DEMO_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_demo.cmake
+  VERBATIM)
+add_dependencies(demo_run ampc_demo)
+add_test(NAME demo_outputs
+         COMMAND ${CMAKE_COMMAND} -DMODE=check -DPYTHON=${AMPC_PLOT_PYTHON} -DOUT=${AMPC_DEMO_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_demo.cmake)
+set_tests_properties(demo_outputs PROPERTIES LABELS demo)
 # Wrong arguments exit 2 with the usage, an unknown option or stray argument is named as such,
 # every numeric range is in --help and in the message of a value outside it (NaN and ∞ too), the
 # range's ends run (0.2 s), an unwritable --out exits 1 before any simulation

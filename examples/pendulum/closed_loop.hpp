@@ -71,6 +71,7 @@ struct RunSummary {
   double cycle_mean_us = 0;    ///< controller time per sample: mean (µs)
   double cycle_p99_us = 0;     ///< 99th percentile (µs, 1 µs histogram bins)
   double cycle_max_us = 0;     ///< maximum (µs)
+  int deadline_misses = 0;     ///< samples whose controller time exceeded the sample time Δt
   int max_qp_iterations = 0;   ///< largest QP iteration count
   int unsolved_cycles = 0;     ///< samples whose MPC step did not succeed
   int rejected_models = 0;     ///< samples whose adapted model the MPC rejected (used the last)
@@ -197,6 +198,7 @@ template <int Dof, OuterLoopController Controller, typename Events = NoEvents>
   summary.cycle_mean_us = cycles.mean() * 1e6;
   summary.cycle_p99_us = cycles.p99() * 1e6;
   summary.cycle_max_us = cycles.max() * 1e6;
+  summary.deadline_misses = static_cast<int>(cycles.deadline_misses());
   return result;
 }
 

@@ -52,9 +52,3 @@ add_test(NAME pendulum_fuzzy_arguments
                  -DOUT_ARGUMENTS=--study,pulse -DLONG_ARGUMENTS=--study,all,--levels,50
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_arguments.cmake)
-# All three studies with m = 5 levels (Figures 5 and 9, the mismatch) are what the demo
-# workflow shows.
-add_test(NAME pendulum_fuzzy
-         COMMAND pendulum_fuzzy --study all --levels 5
-                 --out ${CMAKE_CURRENT_BINARY_DIR}/fuzzy_results)
-set_tests_properties(pendulum_fuzzy PROPERTIES LABELS demo TIMEOUT 600)

@@ -104,11 +104,12 @@ int simulate(const Options& options) {
                 model_length * (1 + options.rod_length_error), options.rod_length_error,
                 model_length);
   }
-  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "scenario", "controller",
-              "rms e_r", "max e_r", "max defl", "max cart", "cyc mean", "cyc p99", "cyc max",
-              "max QP", "unsolved", "rejected");
-  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %8s %8s\n", "", "", "[cm^2]",
-              "[cm^2]", "[cm]", "[cm]", "[us]", "[us]", "[us]", "[iter]", "[cycles]", "[models]");
+  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %7s %8s %8s\n", "scenario",
+              "controller", "rms e_r", "max e_r", "max defl", "max cart", "ctrl mean", "ctrl p99",
+              "ctrl max", "misses", "max QP", "unsolved", "rejected");
+  std::printf("%-11s %-11s %12s %12s %10s %10s %9s %9s %9s %7s %7s %8s %8s\n", "", "", "[cm^2]",
+              "[cm^2]", "[cm]", "[cm]", "[us]", "[us]", "[us]", "[>dt]", "[iter]", "[cycles]",
+              "[models]");
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
   for (const auto scenario : options.scenarios) {
@@ -132,11 +133,11 @@ int simulate(const Options& options) {
       const auto& s = result.summary;
       // "rejected": samples whose adapted model the MPC's validity policy refused (it then
       // predicted with the last accepted one); always 0 for mpc and dr.
-      std::printf("%-11s %-11s %12.4f %12.4f %10.2f %10.2f %9.1f %9.1f %9.1f %7d %8d %8d%s\n",
+      std::printf("%-11s %-11s %12.4f %12.4f %10.2f %10.2f %9.1f %9.1f %9.1f %7d %7d %8d %8d%s\n",
                   pendulum::to_string(scenario), pendulum::to_string(kind),
                   s.rms_tracking_error * 1e4, s.max_tracking_error * 1e4, s.max_deflection * 100,
                   s.max_cart_travel * 100, s.cycle_mean_us, s.cycle_p99_us, s.cycle_max_us,
-                  s.max_qp_iterations, s.unsolved_cycles, s.rejected_models,
+                  s.deadline_misses, s.max_qp_iterations, s.unsolved_cycles, s.rejected_models,
                   s.plant_status == ampc::sim::SimStatus::Success ? "" : "  (plant failed)");
       if (s.plant_status != ampc::sim::SimStatus::Success) {
         std::fprintf(
@@ -152,7 +153,13 @@ int simulate(const Options& options) {
     }
   }
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
-  std::printf("\nCSV files in %s; total wall time %.2f s\n", options.out.c_str(), wall.count());
+  // What the cycle columns measure: on a desktop the maxima include the operating system's
+  // preemptions, which a real-time target does not have; the misses say whether any counted.
+  std::printf(
+      "\nctrl: wall-clock time of one controller cycle (estimator + MPC + QP) per sample of dt = "
+      "%.0f ms, on this host, preemptions included; misses: cycles longer than dt\n",
+      pendulum::outer_sample_time * 1e3);
+  std::printf("CSV files in %s; total wall time %.2f s\n", options.out.c_str(), wall.count());
   return failures == 0 ? pendulum::cli::success : pendulum::cli::failure;
 }
 

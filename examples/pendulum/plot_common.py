@@ -7,18 +7,14 @@ import glob
 import os
 import sys
 
-DEBIAN_PYTHON = "/usr/bin/python3"
-
 try:
     import matplotlib
 except ImportError:
-    # The python3 first on PATH (pyenv's, say) may lack matplotlib where Debian's has it: run the
-    # script again with Debian's, once.
-    if (os.path.exists(DEBIAN_PYTHON)
-            and os.path.realpath(sys.executable) != os.path.realpath(DEBIAN_PYTHON)):
-        os.execv(DEBIAN_PYTHON, [DEBIAN_PYTHON] + sys.argv)
-    sys.exit(f"{os.path.basename(sys.argv[0])}: needs matplotlib (Debian: apt-get install "
-             "python3-matplotlib)")
+    # The demo workflow runs the scripts with the interpreter CMake found to have matplotlib
+    # (AMPC_PLOT_PYTHON); by hand, the python3 first on PATH (a pyenv or venv one) may lack it.
+    sys.exit(f"{os.path.basename(sys.argv[0])}: {sys.executable} has no matplotlib; install it "
+             "(Debian: apt-get install python3-matplotlib) or run the script with a Python that "
+             "has it, e.g. /usr/bin/python3")
 
 matplotlib.use("Agg")  # files only, no display needed
 import matplotlib.pyplot as plt  # noqa: E402  (after use(); the scripts import it from here)

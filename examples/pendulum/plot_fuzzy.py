@@ -14,8 +14,8 @@ adaptive-dr) and writes
                         fuzzy_robustness_influence.csv): per measure the membership functions
                         of every controller and each parameter's influence share as bars
 Every α-cut [lo, hi] at level μ is drawn as a translucent band, so the colour deepens towards
-μ = 1; the line is the nominal run (μ = 1). Needs matplotlib (Debian's
-python3-matplotlib); a python3 without it hands over to /usr/bin/python3 (plot_common.py).
+μ = 1; the line is the nominal run (μ = 1). Lengths in cm, e_r in cm², as in pendulum_demo's
+table. Needs matplotlib (Debian's python3-matplotlib).
 """
 
 import csv

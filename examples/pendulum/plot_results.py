@@ -10,8 +10,8 @@ adaptive-dr) and writes into DIR:
   fig10_added_mass.png  r_x, x_c and the estimated parameters theta of every controller that
                         has them (the adaptive ones) with the added mass (plus e_r on a
                         logarithmic axis, like Fig. 9)
-Needs matplotlib (Debian's python3-matplotlib); a python3 without it hands over to
-/usr/bin/python3 (plot_common.py).
+Lengths are drawn in cm and e_r in cm², the units of pendulum_demo's table. Needs matplotlib
+(Debian's python3-matplotlib).
 """
 
 import csv
@@ -42,6 +42,16 @@ def runs(directory, scenario):
             for key, label, color, path in controller_files(directory, f"{scenario}_")]
 
 
+def cm(values):
+    """Metres → centimetres, the table's unit of length."""
+    return [100.0 * v for v in values]
+
+
+def cm2(values):
+    """m² → cm², the table's unit of e_r."""
+    return [1e4 * v for v in values]
+
+
 def has_parameters(columns):
     """True when the run's theta columns hold estimates (the adaptive controllers)."""
     return any(not math.isnan(v) for v in columns.get("theta_1", []))
@@ -53,10 +63,10 @@ def plot_pulse(directory):
         return None
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
     for _, label, color, d in data:
-        left.plot(d["t"], d["r_x"], color=color, label=label)
-        right.plot(d["t"], d["x_c"], color=color, label=label)
-    left.set(xlabel="time t [s]", ylabel="sphere position r_x [m]", title="force pulse (eq. 19)")
-    right.set(xlabel="time t [s]", ylabel="cart position x_c [m]")
+        left.plot(d["t"], cm(d["r_x"]), color=color, label=label)
+        right.plot(d["t"], cm(d["x_c"]), color=color, label=label)
+    left.set(xlabel="time t [s]", ylabel="sphere position r_x [cm]", title="force pulse (eq. 19)")
+    right.set(xlabel="time t [s]", ylabel="cart position x_c [cm]")
     for axis in (left, right):
         axis.grid(True, alpha=0.3)
     left.legend()
@@ -69,12 +79,13 @@ def plot_circle(directory):
         return None
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [2, 1]})
     for _, label, color, d in data:
-        left.plot(d["t"], d["e_r"], color=color, label=label)
-        right.plot(d["r_x"], d["r_y"], color=color, label=label, linewidth=1)
+        left.plot(d["t"], cm2(d["e_r"]), color=color, label=label)
+        right.plot(cm(d["r_x"]), cm(d["r_y"]), color=color, label=label, linewidth=1)
     reference = data[0][3]
-    right.plot(reference["r_d_x"], reference["r_d_y"], "k--", linewidth=1, label="reference r_d")
-    left.set(xlabel="time t [s]", ylabel="e_r = |r_d - r|^2 [m^2]", title="circle: tracking error")
-    right.set(xlabel="r_x [m]", ylabel="r_y [m]", title="sphere path")
+    right.plot(cm(reference["r_d_x"]), cm(reference["r_d_y"]), "k--", linewidth=1,
+               label="reference r_d")
+    left.set(xlabel="time t [s]", ylabel="e_r = ‖r_d − r‖² [cm²]", title="circle: tracking error")
+    right.set(xlabel="r_x [cm]", ylabel="r_y [cm]", title="sphere path")
     right.set_aspect("equal")
     for axis in (left, right):
         axis.grid(True, alpha=0.3)
@@ -88,17 +99,17 @@ def plot_added_mass(directory):
         return None
     fig, axes = plt.subplots(2, 2, figsize=(11, 7))
     (position, cart), (parameters, error) = axes
-    # The e_r of the controllers differ by orders of magnitude: a logarithmic axis, the largest
-    # drawn first and the smallest on top (with a wider line), so that none hides another.
-    by_peak = sorted(data, key=lambda run: max(run[3]["e_r"]), reverse=True)
-    for order, (key, label, color, d) in enumerate(by_peak):
-        error.plot(d["t"], [max(v, 1e-9) for v in d["e_r"]], color=color, label=label,
-                   zorder=2 + order, linewidth=1.0 + 0.6 * order / max(1, len(by_peak) - 1))
+    # The e_r curves of two controllers can coincide (mpc and dr on the added mass): each gets its
+    # own dash pattern, the first drawn widest, so that a curve under another still shows.
+    dashes = ["-", "--", "-.", ":"]
+    for order, (key, label, color, d) in enumerate(data):
+        error.plot(d["t"], [max(v, 1e-5) for v in cm2(d["e_r"])], color=color, label=label,
+                   linestyle=dashes[order % len(dashes)], linewidth=2.4 - 0.5 * min(order, 3))
     adaptive = [run for run in data if has_parameters(run[3])]
     styles = ["-", "--", ":", "-."]
     for _, label, color, d in data:
-        position.plot(d["t"], d["r_x"], color=color, label=label)
-        cart.plot(d["t"], d["x_c"], color=color, label=label)
+        position.plot(d["t"], cm(d["r_x"]), color=color, label=label)
+        cart.plot(d["t"], cm(d["x_c"]), color=color, label=label)
     for index, (key, label, color, d) in enumerate(adaptive):
         for i in range(1, 7):
             name = f"theta_{i}" if len(adaptive) == 1 else f"theta_{i} ({key})"
@@ -106,17 +117,18 @@ def plot_added_mass(directory):
             parameters.plot(d["t"], d[f"theta_{i}"], color=plt.cm.viridis((i - 1) / 5.5),
                             linestyle=styles[index % len(styles)], label=name)
     reference = data[0][3]
-    position.plot(reference["t"], reference["r_d_x"], "k--", linewidth=1, label="reference")
-    position.set(xlabel="time t [s]", ylabel="sphere position r_x [m]", title="added mass")
-    cart.set(xlabel="time t [s]", ylabel="cart position x_c [m]")
+    position.plot(reference["t"], cm(reference["r_d_x"]), "k--", linewidth=1, label="reference")
+    position.set(xlabel="time t [s]", ylabel="sphere position r_x [cm]", title="added mass")
+    cart.set(xlabel="time t [s]", ylabel="cart position x_c [cm]")
     parameters.set(xlabel="time t [s]", ylabel="estimated theta_i",
                    title="adaptive MPC parameters" if len(adaptive) == 1 else
                    "estimated parameters" if adaptive else "no controller estimates theta")
-    error.set(xlabel="time t [s]", ylabel="e_r [m^2]", yscale="log",
+    error.set(xlabel="time t [s]", ylabel="e_r [cm²]", yscale="log",
               title="tracking error (cf. Fig. 9)")
     for axis in axes.flat:
         axis.grid(True, alpha=0.3)
     position.legend(fontsize=8)
+    error.legend(fontsize=7)
     if adaptive:
         parameters.legend(fontsize=7 if len(adaptive) > 1 else 8, ncol=2)
     return save(fig, os.path.join(directory, "fig10_added_mass.png"), dpi=120)

@@ -3,6 +3,7 @@
 /// The adaptive MPC of the paper (eq. 8–10): the prediction model, and with it H(θ) and F(θ),
 /// is updated every step.
 
+#include <ampc/mpc/argument_sizes.hpp>
 #include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
@@ -71,6 +72,15 @@ class AdaptiveMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
                                    const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
     return Base::step(A, B, x, Vector<0, Scalar>(), y_ref, u_prev);
+  }
+  /// Arguments whose state or reference has the wrong size stop the build with a message that
+  /// says which and why (detail::reject_step_argument_sizes); never called.
+  template <typename State, typename Reference, typename... Input>
+  requires detail::wrong_step_argument_sizes<State, Reference, Nx, P, Ny>
+  const Result& step(const StateMatrix&, const InputMatrix&, const State&, const Reference&,
+                     const Input&...) noexcept {
+    detail::reject_step_argument_sizes<State, Reference, Nx, P, Ny>();
+    return Base::result();
   }
 };
 

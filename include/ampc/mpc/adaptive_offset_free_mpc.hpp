@@ -3,6 +3,7 @@
 /// The adaptive MPC with disturbance rejection: eq. 8–10 and eq. 13–15 combined, for the joint
 /// estimate x_e = [x; d; θ].
 
+#include <ampc/mpc/argument_sizes.hpp>
 #include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
@@ -62,6 +63,15 @@ class AdaptiveOffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, 
                                    const DisturbanceVector& d, const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
     return Base::step(A, B, x, d, y_ref, u_prev);
+  }
+  /// Arguments whose state or reference has the wrong size stop the build with a message that
+  /// says which and why (detail::reject_step_argument_sizes); never called.
+  template <typename State, typename Reference, typename... Input>
+  requires detail::wrong_step_argument_sizes<State, Reference, Nx, P, Ny>
+  const Result& step(const StateMatrix&, const InputMatrix&, const State&, const DisturbanceVector&,
+                     const Reference&, const Input&...) noexcept {
+    detail::reject_step_argument_sizes<State, Reference, Nx, P, Ny>();
+    return Base::result();
   }
 };
 

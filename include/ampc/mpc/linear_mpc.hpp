@@ -2,6 +2,7 @@
 /// @file
 /// The nominal linear MPC of the paper (eq. 4–7) in the condensed Δu formulation.
 
+#include <ampc/mpc/argument_sizes.hpp>
 #include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
@@ -59,6 +60,14 @@ class LinearMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   [[nodiscard]] const Result& step(const StateVector& x, const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
     return Base::step(x, Vector<0, Scalar>(), y_ref, u_prev);
+  }
+  /// Arguments whose state or reference has the wrong size stop the build with a message that
+  /// says which and why (detail::reject_step_argument_sizes); never called.
+  template <typename State, typename Reference, typename... Input>
+  requires detail::wrong_step_argument_sizes<State, Reference, Nx, P, Ny>
+  const Result& step(const State&, const Reference&, const Input&...) noexcept {
+    detail::reject_step_argument_sizes<State, Reference, Nx, P, Ny>();
+    return Base::result();
   }
 };
 

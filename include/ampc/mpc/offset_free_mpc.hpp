@@ -3,6 +3,7 @@
 /// The MPC with disturbance rejection of the paper (eq. 13–15): offset-free tracking with an
 /// estimated disturbance.
 
+#include <ampc/mpc/argument_sizes.hpp>
 #include <ampc/mpc/condensed_mpc.hpp>
 
 namespace ampc {
@@ -64,6 +65,15 @@ class OffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
                                    const OutputSequence& y_ref,
                                    const InputVector& u_prev) noexcept {
     return Base::step(x, d, y_ref, u_prev);
+  }
+  /// Arguments whose state or reference has the wrong size stop the build with a message that
+  /// says which and why (detail::reject_step_argument_sizes); never called.
+  template <typename State, typename Reference, typename... Input>
+  requires detail::wrong_step_argument_sizes<State, Reference, Nx, P, Ny>
+  const Result& step(const State&, const DisturbanceVector&, const Reference&,
+                     const Input&...) noexcept {
+    detail::reject_step_argument_sizes<State, Reference, Nx, P, Ny>();
+    return Base::result();
   }
 };
 

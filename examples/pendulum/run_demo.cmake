@@ -1,0 +1,60 @@
+# What `cmake --workflow --preset demo` shows (target `demo_run`, examples/pendulum/CMakeLists.txt):
+# the pendulum demo's table on stdout, the fuzzy study, and the figures of both, all in OUT.
+#   cmake -DMODE=run   -DDEMO=… -DFUZZY=… -DPYTHON=… -DSCRIPTS=… -DOUT=… -P run_demo.cmake
+#   cmake -DMODE=check -DPYTHON=… -DOUT=… -P run_demo.cmake   (the demo workflow's test step)
+# PYTHON is a Python 3 that imports matplotlib, or empty: then the figures are skipped with one
+# line and the run still succeeds.
+cmake_minimum_required(VERSION 3.25)
+
+# The figures the plot scripts write (plot_results.py, plot_fuzzy.py) and the CSVs behind them.
+set(figures fig5_pulse.png fig8_circle.png fig10_added_mass.png fuzzy_pulse.png
+            fuzzy_added_mass.png fuzzy_mismatch.png)
+set(controllers mpc adaptive dr adaptive-dr)
+set(tables)
+foreach(controller IN LISTS controllers)
+  foreach(table pulse circle added-mass fuzzy_pulse fuzzy_added-mass fuzzy_mismatch)
+    list(APPEND tables ${table}_${controller}.csv)
+  endforeach()
+endforeach()
+
+function(run_step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result)
+  if(NOT result EQUAL 0)
+    list(JOIN ARGN " " command)
+    message(FATAL_ERROR "demo: `${command}` failed (${result})")
+  endif()
+endfunction()
+
+if(MODE STREQUAL "run")
+  file(MAKE_DIRECTORY ${OUT})
+  run_step(${DEMO} --scenario all --controller all --out ${OUT})
+  message("\ndemo: the fuzzy study (Figures 5 and 9, the rod-length mismatch; m = 5 levels)")
+  run_step(${FUZZY} --study all --levels 5 --out ${OUT})
+  if(PYTHON)
+    run_step(${PYTHON} ${SCRIPTS}/plot_results.py ${OUT})
+    run_step(${PYTHON} ${SCRIPTS}/plot_fuzzy.py ${OUT})
+    message("\ndemo: CSV files and figures (PNG) in ${OUT}")
+  else()
+    message("\ndemo: CSV files in ${OUT}; no figures: no Python 3 with matplotlib was found "
+            "(Debian: apt-get install python3-matplotlib, then configure again)")
+  endif()
+elseif(MODE STREQUAL "check")
+  set(expected ${tables})
+  if(PYTHON)
+    list(APPEND expected ${figures})
+  endif()
+  set(missing)
+  foreach(file IN LISTS expected)
+    if(NOT EXISTS ${OUT}/${file})
+      list(APPEND missing ${file})
+    endif()
+  endforeach()
+  if(missing)
+    list(JOIN missing ", " missing)
+    message(FATAL_ERROR "demo: missing in ${OUT}: ${missing} (build the target demo_run first)")
+  endif()
+  list(LENGTH expected count)
+  message("demo: all ${count} expected files are in ${OUT}")
+else()
+  message(FATAL_ERROR "run_demo.cmake: MODE must be run or check, got '${MODE}'")
+endif()
