@@ -1,0 +1,14 @@
+# "Bring your own plant" (docs/getting-started.md): a DC motor turning an arm, from its equations
+# to LinearMpc and OffsetFreeMpc on the simulated nonlinear plant.
+add_executable(own_plant_dc_motor dc_motor.cpp)
+set_target_properties(own_plant_dc_motor PROPERTIES OUTPUT_NAME dc_motor)
+target_link_libraries(own_plant_dc_motor PRIVATE ampc::sim ampc_warnings)
+add_dependencies(ampc_demo own_plant_dc_motor)
+
+# The program checks its own claims (exit 1 if one fails); bad command lines exit 2.
+set(own_plant_results ${CMAKE_CURRENT_BINARY_DIR}/own_plant_results)
+add_test(NAME example_own_plant COMMAND own_plant_dc_motor --out ${own_plant_results})
+set_tests_properties(example_own_plant PROPERTIES TIMEOUT 60 FIXTURES_SETUP own_plant_csv)
+add_test(NAME example_own_plant_arguments
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:own_plant_dc_motor>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_usage.cmake)
