@@ -12,9 +12,16 @@ set_tests_properties(example_own_plant PROPERTIES TIMEOUT 60 FIXTURES_SETUP own_
 add_test(NAME example_own_plant_arguments
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:own_plant_dc_motor>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_usage.cmake)
-# The plot of what example_own_plant wrote; exit 77 (skipped) when no python3 with matplotlib is
-# found.
-add_test(NAME example_own_plant_plot
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_own_plant.py ${own_plant_results})
-set_tests_properties(example_own_plant_plot PROPERTIES FIXTURES_REQUIRED own_plant_csv
-                     SKIP_RETURN_CODE 77)
+# The plot of what example_own_plant wrote, with the Python that has matplotlib
+# (examples/CMakeLists.txt); skipped without one.
+if(AMPC_PLOT_PYTHON)
+  add_test(NAME example_own_plant_plot
+           COMMAND ${AMPC_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_own_plant.py
+                   ${own_plant_results})
+  set_tests_properties(example_own_plant_plot PROPERTIES FIXTURES_REQUIRED own_plant_csv
+                       SKIP_RETURN_CODE 77)
+else()
+  add_test(NAME example_own_plant_plot COMMAND ${CMAKE_COMMAND} -E echo
+           "example_own_plant_plot skipped: no Python 3 with matplotlib (python3-matplotlib)")
+  set_tests_properties(example_own_plant_plot PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+endif()

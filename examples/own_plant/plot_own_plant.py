@@ -9,18 +9,15 @@ import csv
 import os
 import sys
 
-SYSTEM_PYTHON = "/usr/bin/python3"
 MISSING_MATPLOTLIB = 77
 
 try:
     import matplotlib
 except ImportError:
-    # A python3 first on PATH (a virtualenv, pyenv) may lack matplotlib where the system's has it.
-    if (os.path.exists(SYSTEM_PYTHON)
-            and os.path.realpath(sys.executable) != os.path.realpath(SYSTEM_PYTHON)):
-        os.execv(SYSTEM_PYTHON, [SYSTEM_PYTHON] + sys.argv)
-    print("plot_own_plant.py: needs matplotlib (Debian: apt-get install python3-matplotlib)",
-          file=sys.stderr)
+    # ctest runs the script with the Python CMake found to have matplotlib (AMPC_PLOT_PYTHON); by
+    # hand, the python3 first on PATH (a virtualenv, pyenv) may lack it.
+    print(f"plot_own_plant.py: {sys.executable} has no matplotlib (Debian: apt-get install "
+          "python3-matplotlib, or run the script with a Python that has it)", file=sys.stderr)
     sys.exit(MISSING_MATPLOTLIB)
 
 matplotlib.use("Agg")  # files only, no display
