@@ -7,16 +7,18 @@ file(GLOB AMPC_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 if(NOT AMPC_BENCH_SCALING)
   list(REMOVE_ITEM AMPC_BENCHMARK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mpc_scaling.cpp)
 endif()
-# benchmarks/pendulum_*.cpp measure the pendulum example: they need its library.
+# benchmarks/pendulum_*.cpp measure the pendulum example, and the MPC and QP benchmarks run on its
+# prediction model: they need its library.
+set(ampc_pendulum_benchmarks "/(pendulum_[^/]*|mpc_controllers|mpc_scaling|qp_pendulum)\\.cpp$")
 if(NOT TARGET pendulum_controllers)
-  list(FILTER AMPC_BENCHMARK_SOURCES EXCLUDE REGEX "/pendulum_[^/]*\\.cpp$")
+  list(FILTER AMPC_BENCHMARK_SOURCES EXCLUDE REGEX "${ampc_pendulum_benchmarks}")
 endif()
 foreach(source IN LISTS AMPC_BENCHMARK_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ampc::sim ampc::fuzzy benchmark::benchmark ampc_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
-  if(name MATCHES "^pendulum_")
+  if(source MATCHES "${ampc_pendulum_benchmarks}")
     target_link_libraries(${name} PRIVATE pendulum_controllers)
   endif()
   add_dependencies(ampc_benchmarks ${name})

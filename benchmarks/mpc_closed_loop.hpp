@@ -1,14 +1,13 @@
 #pragma once
 // The closed-loop harness shared by the MPC benchmarks (mpc_controllers.cpp, mpc_scaling.cpp):
-// the pendulum model with interleaved states (eq. 10), the paper's tuning, the reference
+// the pendulum's prediction model (examples/pendulum), the paper's tuning, the reference
 // previews of both scenarios, the adapted A(θ̂), B(θ̂) and the timed loop. Scenarios: 0 = circular
 // reference (radius 0.3 m, period 4 s), 1 = square wave ±0.3 m every 1.5 s.
 
-#include <ampc/core/discretize.hpp>
-#include <ampc/core/realization.hpp>
 #include <ampc/mpc/mpc.hpp>
 
 #include <benchmark/benchmark.h>
+#include <pendulum/prediction_model.hpp>
 
 #include <cmath>
 #include <cstddef>
@@ -18,17 +17,10 @@
 
 namespace ampc::mpc_bench {
 
-/// Per axis G(s) = ((J − L·c) s² + k) / (J s² + k) (cart → sphere position, D ≠ 0), two axes,
-/// states interleaved as in eq. 10, ZOH at 10 ms.
+/// The pendulum's prediction model of eq. 4–5 (the example's, compiled once in
+/// pendulum_controllers): states interleaved as eq. 10 expects, ZOH at 10 ms.
 inline DiscreteStateSpace<4, 2, 2> pendulum_model() {
-  constexpr double J = 5.5728, c = 5.152, k = 9.81 * 5.152, L = 1.12;
-  TransferFunction<2> g;
-  g.numerator << J - L * c, 0, k;
-  g.denominator << J, 0, k;
-  const auto axis = controllable_canonical(g).value;
-  Eigen::PermutationMatrix<4, 4, int> interleave;
-  interleave.indices() << 0, 2, 1, 3;
-  return discretize_zoh(permute_states(block_diagonal(axis, axis), interleave), 0.01).value;
+  return pendulum::make_prediction_model(pendulum::Parameters{}, 0.01).value.discrete;
 }
 
 /// Q = diag(10, 10), R = diag(80, 80), |u| ≤ 0.45, |Δu| ≤ 0.01.

@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plots the MPC scaling benchmark: median CPU time per step against P and against M.
 
 Usage: /usr/bin/python3 plot_scaling.py JSON [PNG]   (PNG defaults to mpc_scaling.png)

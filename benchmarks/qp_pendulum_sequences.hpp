@@ -1,8 +1,8 @@
 #pragma once
-// Pendulum-like condensed MPC QP sequences for the qp benchmarks, built without the mpc module:
-// per axis G(s) = ((J − L·c)s² + k)/(J s² + k) (the linearized pendulum of the paper, eq. 3–5,
-// from cart position to sphere position), realized in controllable canonical form, both axes
-// side by side (2 inputs, 2 outputs, 4 states), discretized by ZOH at dt = 0.01 s. The Δu-form
+// Pendulum condensed MPC QP sequences for the qp benchmarks, built without the mpc module: the
+// example's prediction model (per axis G(s) = ((J − L·c)s² + k)/(J s² + k), the linearized
+// pendulum of eq. 3–5 from cart position to sphere position, in controllable canonical form; 2
+// inputs, 2 outputs, 4 states; ZOH at dt = 0.01 s). The Δu-form
 // condensing of eq. 6–7 (P = 70, M = 10, Q = 10·I, R = 80·I) gives 20 variables; the cart limits
 // |u_{k+i}| ≤ u_max (i < M) are the 20 two-sided general rows and |Δu| ≤ Δu_max the bounds.
 // A closed loop of the nominal model (state known) records one QP per sample.
@@ -11,6 +11,7 @@
 #include <ampc/qp/qp.hpp>
 
 #include <Eigen/Dense>
+#include <pendulum/prediction_model.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -30,17 +31,10 @@ inline constexpr int qp_rows = pendulum_inputs * control_horizon;       // u_{k+
 using PendulumModel = DiscreteStateSpace<pendulum_states, pendulum_inputs, pendulum_outputs>;
 using PendulumQp = QpProblem<qp_variables, qp_rows>;
 
-/// The discretized two-axis model (x and y axes identical).
+/// The pendulum's prediction model of eq. 4–5 (the example's, compiled once in
+/// pendulum_controllers; x and y axes identical).
 inline PendulumModel pendulum_model(double dt = 0.01) {
-  constexpr double inertia = 5.5728;               // J, kg m²
-  constexpr double mass_lever = 5.152;             // c, kg m
-  constexpr double length = 1.12;                  // L, m
-  constexpr double stiffness = mass_lever * 9.81;  // k
-  TransferFunction<2> axis;
-  axis.numerator << inertia - length * mass_lever, 0.0, stiffness;
-  axis.denominator << inertia, 0.0, stiffness;
-  const auto siso = controllable_canonical(axis).value;
-  return discretize_zoh(block_diagonal(siso, siso), dt).value;
+  return pendulum::make_prediction_model(pendulum::Parameters{}, dt).value.discrete;
 }
 
 /// Condensed prediction \f$Y = \Psi x_k + \Gamma u_{k-1} + \Theta \Delta U\f$ over P samples
