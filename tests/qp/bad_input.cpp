@@ -212,7 +212,8 @@ TEST_CASE("bad input: kkt_residual of a non-finite point is infinite") {
 }
 
 // Found by fuzzing (fuzz/corpus/qp_solver/regression_objective_overflow): g near the overflow
-// threshold gives a finite x0 = −H⁻¹g but an infinite objective gᵀx0/2.
+// threshold gives a finite x0 = −H⁻¹g but an infinite objective gᵀx0/2. Such a g is outside the
+// numeric domain now; inside it, a tiny H still makes x0 = −H⁻¹g huge and the objective overflow.
 TEST_CASE("bad input: an objective that overflows is NumericalIssue, not Success with ±Inf") {
   ampc::QpProblem<2, 0> p;
   p.H.setIdentity();
@@ -220,6 +221,10 @@ TEST_CASE("bad input: an objective that overflows is NumericalIssue, not Success
   p.lb.setConstant(-ampc::infinity<double>);
   p.ub.setConstant(ampc::infinity<double>);
   ampc::ActiveSetSolver<2, 0> solver;
+  CHECK(solver.solve(p).status == ampc::QpStatus::InvalidInput);
+  check_failure_point(solver.result());
+  p.H = 1e-150 * ampc::Matrix<2, 2>::Identity();
+  p.g.setConstant(1e150);  // x0 = −1e300, gᵀx0 = −2e450
   const auto& r = solver.solve(p);
   CHECK(r.status == ampc::QpStatus::NumericalIssue);
   check_failure_point(r);
@@ -245,7 +250,9 @@ TEST_CASE("bad input: a row whose squared norm overflows is still checked (Infea
   p.lb << -inf, 4.66666666666667, -0.509803921568627, -4.49019607843137;
   p.ub << -0.666666666666667, 4.66666666666667, inf, -1.86274509803922;
   ampc::ActiveSetSolver<4, 3> solver;
-  CHECK(solver.solve(p).status == ampc::QpStatus::Infeasible);
+  // The coefficient is outside the numeric domain (the solver's row norms are scaled since this
+  // fix, so the check would hold anyway).
+  CHECK(solver.solve(p).status == ampc::QpStatus::InvalidInput);
   // Scaled down by 1e171 the same structure is an ordinary feasible problem, solved.
   p.A(0, 1) = p.A(1, 1) = huge * 1e-172;
   CHECK(solver.solve(p).status == ampc::QpStatus::Success);
@@ -267,8 +274,9 @@ TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Succ
       3, 3, 0, -3;
   p.lbA << -3.90196078431373, 6.70567443252722e-77, -4.56862745098039;
   p.ubA << -3.07843137254902, 6.70567443252722e-77, 5.43137254901961;
-  p.lb << -inf, 1, -1.6456093131914e-190, -inf;
-  p.ub << inf, 8.33333333333333, -1.6456093131914e-190, inf;
+  // (The fuzzer's bound was −1.6e-190, outside the numeric domain; −1.6e-150 is the same case.)
+  p.lb << -inf, 1, -1.6456093131914e-150, -inf;
+  p.ub << inf, 8.33333333333333, -1.6456093131914e-150, inf;
   ampc::ActiveSetSolver<4, 3> solver;
   const auto& r = solver.solve(p);
   REQUIRE(r.status == ampc::QpStatus::Success);
@@ -293,21 +301,28 @@ TEST_CASE("bad input: a huge coefficient meeting a tiny entry of x is still Succ
 // step is refused as a NumericalIssue before x changes. (Fuzzing found the NaN variant of this
 // step, which the solver took as blocked by no member and so removed member −1 from an empty
 // factorization, an out-of-bounds write: fuzz/corpus/qp_solver/regression_overflowing_step.)
+// DBL_MAX is outside the numeric domain now; a tiny row pinned at a huge value inside it
+// overflows the same step.
 TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue, x = 0") {
   const double big = std::numeric_limits<double>::max();
   ampc::QpProblem<2, 1> p;
   p.H.setIdentity();
   p.g.setZero();
-  p.A << 0.5, 0.5;  // ‖z‖² = 0.5, so violation / ‖z‖² = 2·DBL_MAX = inf
+  p.A << 0.5, 0.5;
   p.lbA << big;
   p.ubA << big;
   p.lb.setConstant(-ampc::infinity<double>);
   p.ub.setConstant(ampc::infinity<double>);
   ampc::ActiveSetSolver<2, 1> solver;
+  CHECK(solver.solve(p).status == ampc::QpStatus::InvalidInput);
+  p.A << 1e-150, 1e-150;  // ‖z‖² = 2e-300, so violation / ‖z‖² = 5e450 = inf
+  p.lbA << 1e151;
+  p.ubA << 1e151;
   const auto& r = solver.solve(p);
   CHECK(r.status == ampc::QpStatus::NumericalIssue);
   CHECK(r.x.isZero(0));  // a failure without a point returns x = 0
   // The solver stays usable: an ordinary row next is solved.
+  p.A << 0.5, 0.5;
   p.lbA << 1.0;
   p.ubA << 1.0;
   const auto& ok = solver.solve(p);
@@ -319,8 +334,10 @@ TEST_CASE("bad input: a row bound at DBL_MAX overflows the step: NumericalIssue,
 // Found by fuzzing (regression_free_row_nan_product): a row of 2.1e291 and 2.7e276 at x ≈ ±1e141
 // evaluates to −∞ + ∞ = NaN. Against a free row that is harmless (Success); against a finite
 // side it hid the row from the iteration's scores and from max_violation, and the result was
-// Success with the side violated. Success is now certified on every side, NaN failing.
-TEST_CASE("bad input: a row value of inf - inf is NumericalIssue against a finite side") {
+// Success with the side violated. Success is now certified on every side, NaN failing. Such
+// rows are outside the numeric domain now (inside it, aᵀx of Nv ≤ 2^16 terms cannot overflow):
+// both are refused before the solver looks at them.
+TEST_CASE("bad input: a row value of inf - inf is refused outside the numeric domain") {
   const double inf = ampc::infinity<double>;
   ampc::QpProblem<2, 1> p;
   p.H.setIdentity();
@@ -332,14 +349,15 @@ TEST_CASE("bad input: a row value of inf - inf is NumericalIssue against a finit
   p.ubA << inf;
   ampc::ActiveSetSolver<2, 1> solver;
   const auto& r = solver.solve(p);
-  CHECK(r.status == ampc::QpStatus::NumericalIssue);
+  CHECK(r.status == ampc::QpStatus::InvalidInput);
   check_failure_point(r);
-  p.lbA << -inf;  // a free row: no constraint, whatever its value evaluates to
-  const auto& free_row = solver.solve(p);
-  REQUIRE(free_row.status == ampc::QpStatus::Success);
-  CHECK(free_row.x(0) == 1e10);
-  CHECK(free_row.x(1) == -1e10);
-  CHECK(free_row.max_violation == 0.0);
+  p.lbA << -inf;  // a free row
+  CHECK(solver.solve(p).status == ampc::QpStatus::InvalidInput);
+  p.A << 1e150, 1e150;  // inside: 1e160 − 1e160 = 0 exactly, the finite side is violated
+  p.lbA << 1.0;
+  const auto& inside = solver.solve(p);
+  CHECK(inside.status == ampc::QpStatus::Infeasible);
+  CHECK(std::isfinite(inside.max_violation));
 }
 
 // The shape of defect 14 (found through EstimateProjection): a row whose norm overflows
@@ -360,6 +378,93 @@ TEST_CASE("bad input: a row norm that overflows never gives Success with a viola
   p.ub.setConstant(inf);
   ampc::ActiveSetSolver<3, 3> solver;
   const auto& r = solver.solve(p);
-  CHECK(r.status != ampc::QpStatus::Success);
+  CHECK(r.status == ampc::QpStatus::InvalidInput);  // outside the numeric domain
   CHECK(std::isfinite(r.max_violation));
+  // At the top of the domain the row's norm is finite and the empty set is found.
+  p.A.row(0).setConstant(ampc::NumericDomain<double>::max_magnitude);
+  p.ubA(0) = ampc::NumericDomain<double>::max_magnitude;
+  const auto& inside = solver.solve(p);
+  CHECK(inside.status == ampc::QpStatus::Infeasible);
+  CHECK(std::isfinite(inside.max_violation));
+}
+
+// The numeric domain (docs/robustness.md): just inside it the contract holds, just outside it
+// every entry point refuses with InvalidInput and changes nothing (Hessian, warm start).
+TEST_CASE_TEMPLATE("numeric domain: the edges of H, g, A and the bounds", Scalar, double, float) {
+  using Domain = ampc::NumericDomain<Scalar>;
+  const Scalar big = Domain::max_magnitude, tiny = Domain::min_magnitude;
+  const Scalar inf = ampc::infinity<Scalar>;
+  // The limits follow the type: M² and m² keep 2^16 of headroom.
+  CHECK(big * big <= std::numeric_limits<Scalar>::max() / Scalar(65536));
+  CHECK(tiny * tiny >= std::numeric_limits<Scalar>::min() * Scalar(65536));
+  CHECK(ampc::in_numeric_domain(ampc::Vector<4, Scalar>(big, -tiny, 0, inf)));
+  CHECK_FALSE(ampc::in_numeric_domain(ampc::Vector<1, Scalar>(std::nextafter(big, inf))));
+  CHECK_FALSE(ampc::in_numeric_domain(ampc::Vector<1, Scalar>(-std::nextafter(tiny, Scalar(0)))));
+  CHECK_FALSE(
+      ampc::in_numeric_domain(ampc::Vector<1, Scalar>(std::numeric_limits<Scalar>::denorm_min())));
+
+  // Just inside: a problem scaled to the top of the domain (H and A at M, g = M·(…)) and one
+  // with entries at the bottom (bounds and coefficients at m) are solved, KKT to the usual
+  // tolerance.
+  ampc::ActiveSetSolver<3, 2, Scalar> solver;
+  ampc::QpProblem<3, 2, Scalar> top = good_problem<Scalar>();
+  top.H *= big / Scalar(4);
+  top.A *= big;
+  top.lbA(0) = -big;
+  top.ubA(0) = big;
+  const auto& r_top = solver.solve(top);
+  REQUIRE(r_top.status == ampc::QpStatus::Success);
+  CHECK(ampc::test::relative_kkt(top, r_top) <= ampc::test::kkt_tolerance<Scalar>());
+  ampc::QpProblem<3, 2, Scalar> bottom = good_problem<Scalar>();
+  bottom.A(1, 1) = -tiny;
+  bottom.lb(2) = tiny;
+  bottom.ubA(1) = tiny;
+  const auto& r_bottom = solver.solve(bottom);
+  REQUIRE(r_bottom.status == ampc::QpStatus::Success);
+  CHECK(ampc::test::relative_kkt(bottom, r_bottom) <= ampc::test::kkt_tolerance<Scalar>());
+
+  // Just outside: the next representable number beyond either edge, in each part of the data.
+  const Scalar above = std::nextafter(big, inf), below = std::nextafter(tiny, Scalar(0));
+  ampc::ActiveSetSolver<3, 2, Scalar> warm;
+  ampc::QpProblem<3, 2, Scalar> p = good_problem<Scalar>();
+  p.lb(0) = Scalar(0.5);  // an active bound: a non-empty working set to keep
+  REQUIRE(warm.set_hessian(p.H) == ampc::QpStatus::Success);
+  const auto reference = warm.resolve(p);
+  REQUIRE(reference.status == ampc::QpStatus::Success);
+  REQUIRE(warm.working_set_size() > 0);
+  const int working_set = warm.working_set_size();
+  const auto refused = [&](auto change) {
+    ampc::QpProblem<3, 2, Scalar> q = p;
+    change(q);
+    CHECK(warm.resolve(q).status == ampc::QpStatus::InvalidInput);
+    check_failure_point(warm.result());
+    CHECK(warm.solve(q).status == ampc::QpStatus::InvalidInput);
+    CHECK(warm.working_set_size() == working_set);
+    CHECK(warm.has_hessian());
+  };
+  refused([&](auto& q) { q.g(1) = above; });
+  refused([&](auto& q) { q.g(1) = -below; });
+  refused([&](auto& q) { q.A(0, 2) = above; });
+  refused([&](auto& q) { q.A(1, 0) = below; });
+  refused([&](auto& q) { q.lb(1) = -above; });
+  refused([&](auto& q) { q.ub(2) = below; });
+  refused([&](auto& q) { q.lbA(0) = below; });
+  refused([&](auto& q) { q.ubA(1) = above; });
+  // H: resolve() ignores it, solve() and set_hessian() refuse it.
+  ampc::QpProblem<3, 2, Scalar> q = p;
+  q.H(0, 0) = above;
+  CHECK(warm.solve(q).status == ampc::QpStatus::InvalidInput);
+  ampc::Matrix<3, 3, Scalar> H = p.H;
+  H(1, 1) = above;
+  CHECK(warm.set_hessian(H) == ampc::QpStatus::InvalidInput);
+  H = p.H;
+  H(0, 2) = H(2, 0) = below;
+  CHECK(warm.set_hessian(H) == ampc::QpStatus::InvalidInput);
+  CHECK(warm.has_hessian());
+  CHECK(warm.working_set_size() == working_set);
+  // Nothing changed: the next in-domain call is the same solve, warm.
+  const auto& again = warm.resolve(p);
+  REQUIRE(again.status == ampc::QpStatus::Success);
+  CHECK(again.x == reference.x);
+  CHECK(again.iterations == 0);
 }

@@ -4,6 +4,7 @@
 /// working-set warm start, for the condensed MPC problems of the paper (eq. 7, 15).
 
 #include <ampc/core/cholesky.hpp>
+#include <ampc/core/numeric_domain.hpp>
 #include <ampc/core/types.hpp>
 #include <ampc/qp/detail/dense_kernels.hpp>
 #include <ampc/qp/detail/inverse_factor_qr.hpp>
@@ -64,11 +65,14 @@ class ActiveSetSolver {
   /// Validates and factorizes the Nv×Nv Hessian for later @ref resolve calls, and forms
   /// everything that depends on H alone (\f$L^{-T}\f$ and \f$H^{-1}\f$), so that no resolve()
   /// does setup work; the warm-start working set is kept (it is re-added on the new factor).
-  /// @return Success when accepted; NonFiniteInput for NaN/Inf; InvalidInput for an asymmetric H
+  /// @return Success when accepted; InvalidInput for a finite entry outside the
+  ///         @ref NumericDomain (checked first; then nothing changes: the previous Hessian and
+  ///         working set stay); NonFiniteInput for NaN/Inf; InvalidInput for an asymmetric H
   ///         (\f$|H_{ij}-H_{ji}| > \sqrt{\varepsilon}\max|H|\f$; the lower triangle is used);
   ///         NonConvex when H is not numerically positive definite
   ///         (Cholesky fails or \f$\min_i L_{ii}^2 \le N_v\,\varepsilon \max_i H_{ii}\f$).
   [[nodiscard]] QpStatus set_hessian(const HessianMatrix& H) noexcept {
+    if (!in_numeric_domain(H)) return QpStatus::InvalidInput;  // before anything changes
     const QpStatus status = factorize(H);
     if (status != QpStatus::Success) return status;
     form_inverse_factor();
@@ -85,6 +89,10 @@ class ActiveSetSolver {
   ///         and the statuses of @ref set_hessian for a rejected H
   [[nodiscard]] const Result& solve(const Problem& problem) noexcept {
     iterations_ = 0;
+    // Refused before the factorization, so that nothing changes (resolve checks the same).
+    if (!in_numeric_domain(problem.H) || !in_domain(problem)) {
+      return reject(QpStatus::InvalidInput);
+    }
     const QpStatus setup = factorize(problem.H);
     if (setup != QpStatus::Success) return fail(setup);
     return resolve(problem);
@@ -92,15 +100,18 @@ class ActiveSetSolver {
 
   /// The hot path: solves `problem` with the Hessian of the last successful @ref set_hessian /
   /// @ref solve (`problem.H` is ignored), warm-started from the previous working set.
-  /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings or
-  ///         lb = +∞ / ub = −∞; NonFiniteInput when g, A or a bound holds NaN/Inf;
-  ///         NumericalIssue when finite data overflow (−H⁻¹g, A x₀, the iteration) or the final
-  ///         point cannot be certified on every finite side (a row value of ∞ − ∞); Infeasible
-  ///         for crossed bounds or an empty feasible set; otherwise Success or MaxIterations.
+  /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings, a finite
+  ///         entry of g, A or a bound outside the @ref NumericDomain (checked before the
+  ///         rest; it changes nothing, the warm start stays) or lb = +∞ / ub = −∞;
+  ///         NonFiniteInput when g, A or a bound holds NaN/Inf; NumericalIssue when finite data
+  ///         overflow (−H⁻¹g, A x₀, the iteration) or the final point cannot be certified on every
+  ///         finite side (a row value of ∞ − ∞); Infeasible for crossed bounds or an empty feasible
+  ///         set; otherwise Success or MaxIterations.
   [[nodiscard]] const Result& resolve(const Problem& problem) noexcept {
     iterations_ = 0;
     if (!has_hessian_) return fail(QpStatus::NotConfigured);
     if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
+    if (!in_domain(problem)) return reject(QpStatus::InvalidInput);
     const QpStatus input = check_bounds(problem);
     if (input != QpStatus::Success && input != QpStatus::Infeasible) return fail(input);
     unconstrained_minimizer(problem.g);
@@ -231,15 +242,23 @@ class ActiveSetSolver {
     return crossed ? QpStatus::Infeasible : QpStatus::Success;
   }
 
+  /// Whether the finite entries of g, A and the bounds lie in the numeric domain (NaN and ±∞
+  /// are judged by the other checks). Refusing before anything else keeps the Hessian and the
+  /// warm start of the previous call: an out-of-domain call changes nothing.
+  [[nodiscard]] static bool in_domain(const Problem& p) noexcept {
+    return in_numeric_domain(p.g) && in_numeric_domain(p.A) && in_numeric_domain(p.lb) &&
+           in_numeric_domain(p.ub) && in_numeric_domain(p.lbA) && in_numeric_domain(p.ubA);
+  }
+
   /// Validates H and computes its Cholesky factor; \f$L^{-T}\f$ and \f$H^{-1}\f$ are marked as not
   /// formed (set_hessian forms both, a solve() only what it needs).
   [[nodiscard]] QpStatus factorize(const HessianMatrix& H) noexcept {
+    // x − x is 0 for a finite x and NaN for NaN and ±∞, so one vectorized sum tells whether
+    // every entry is finite; then the scale (vectorized) and the asymmetry over the pairs i > j.
     has_hessian_ = false;
     factor_valid_ = false;
     inverse_factor_formed_ = false;
     hessian_inverse_formed_ = false;
-    // x − x is 0 for a finite x and NaN for NaN and ±∞, so one vectorized sum tells whether
-    // every entry is finite; then the scale (vectorized) and the asymmetry over the pairs i > j.
     if (!((H.array() - H.array()).sum() == Scalar(0))) return QpStatus::NonFiniteInput;
     const Scalar eps = std::numeric_limits<Scalar>::epsilon();
     const Scalar scale = H.cwiseAbs().maxCoeff();
@@ -657,6 +676,12 @@ class ActiveSetSolver {
   /// Failure without a meaningful point: x = 0, multipliers 0, the working set forgotten.
   [[nodiscard]] const Result& fail(QpStatus status) noexcept {
     clear_working_set();
+    return reject(status);
+  }
+
+  /// The result of a refused call (data outside the numeric domain): as @ref fail, but the
+  /// working set and factorization stay for the next call, which nothing here has changed.
+  [[nodiscard]] const Result& reject(QpStatus status) noexcept {
     result_.status = status;
     result_.x.setZero();
     result_.bound_multipliers.setZero();

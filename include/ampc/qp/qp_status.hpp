@@ -17,7 +17,8 @@ enum class QpStatus {
   NonConvex,       ///< H is not (numerically) positive definite
   NotConfigured,   ///< resolve() before a Hessian was accepted
   NonFiniteInput,  ///< NaN/Inf in H, g, A or a bound (a bound may be ±∞ on its own side)
-  InvalidInput,    ///< asymmetric H, invalid settings, or lb = +∞ / ub = −∞
+  InvalidInput,    ///< asymmetric H, invalid settings, lb = +∞ / ub = −∞, or a finite entry
+                   ///< outside the `NumericDomain`
   NumericalIssue,  ///< finite data, but −H⁻¹g, the iteration or the result overflowed
 };
 
