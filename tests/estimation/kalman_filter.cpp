@@ -1,3 +1,4 @@
+#include <Eigen/Eigenvalues>
 #include "estimation_test_support.hpp"
 
 #include <cmath>
@@ -224,11 +225,11 @@ TEST_CASE("KalmanFilter: bad input gets a status and leaves the estimate unchang
   CHECK(kf.state() == predicted_only.state());
   CHECK(kf.covariance() == predicted_only.covariance());
 
-  // Overflow is reported, not propagated.
+  // Overflow is reported, not propagated (inside the numeric domain: A P Aᵀ ≈ 1e100·1e150·1e100).
   auto fast = sys;
-  fast.A *= 1e5;
+  fast.A *= 1e100;
   REQUIRE(kf.configure(fast, process_noise(), measurement_noise()) == EstimationStatus::Success);
-  REQUIRE(kf.reset(ampc::Vector<4>::Zero(), 1e300 * ampc::Matrix<4, 4>::Identity()) ==
+  REQUIRE(kf.reset(ampc::Vector<4>::Zero(), 1e150 * ampc::Matrix<4, 4>::Identity()) ==
           EstimationStatus::Success);
   CHECK(kf.predict(u) == EstimationStatus::NumericalIssue);
   CHECK(kf.covariance().allFinite());
@@ -242,7 +243,8 @@ TEST_CASE("KalmanFilter: bad input gets a status and leaves the estimate unchang
 // Found by fuzzing (regression_nis_overflow_nan, with denormal B, C, D, Q and R = 2.6e-231·I):
 // with a diagonal S, L⁻¹ν overflows in its first entry and the forward substitution's
 // 0·∞ made the second NaN, so an accepted update reported NIS = NaN. The true NIS is beyond
-// DBL_MAX: +∞, as for any absurd measurement the state absorbs finitely.
+// DBL_MAX: +∞, as for any absurd measurement the state absorbs finitely. Such a y is outside
+// the numeric domain now; inside it ‖L⁻¹ν‖² itself can still overflow, to the same +∞.
 TEST_CASE("KalmanFilter: an innovation whose NIS overflows gives NIS = +inf, never NaN") {
   ampc::DiscreteStateSpace<2, 1, 2> model;
   model.A.setIdentity();
@@ -255,10 +257,14 @@ TEST_CASE("KalmanFilter: an innovation whose NIS overflows gives NIS = +inf, nev
   REQUIRE(kf.configure(model, ampc::Matrix<2, 2>::Zero(), tiny) == EstimationStatus::Success);
   REQUIRE(kf.reset(ampc::Vector<2>::Zero(), tiny) == EstimationStatus::Success);
   // S = 2e-20·I, L = 1.4e-10·I: ν₀/l₀₀ = 1e300/1.4e-10 = ∞, then (0 − 0·∞)/l₁₁.
-  REQUIRE(kf.update(ampc::Vector<2>(1e300, 0.0), ampc::Vector<1>::Zero()) ==
+  CHECK(kf.update(ampc::Vector<2>(1e300, 0.0), ampc::Vector<1>::Zero()) ==
+        EstimationStatus::InvalidInput);
+  CHECK(kf.state().isZero(0));
+  // ν₀/l₀₀ = 1e150/1.4e-10 = 7e159, whose square overflows.
+  REQUIRE(kf.update(ampc::Vector<2>(1e150, 0.0), ampc::Vector<1>::Zero()) ==
           EstimationStatus::Success);
   CHECK(kf.nis() == std::numeric_limits<double>::infinity());
-  CHECK(kf.state()(0) == doctest::Approx(5e299));  // K = P S⁻¹ = I/2
+  CHECK(kf.state()(0) == doctest::Approx(5e149));  // K = P S⁻¹ = I/2
   CHECK(kf.state().allFinite());
   CHECK(kf.covariance().allFinite());
   // An ordinary measurement next gives an ordinary NIS again.
@@ -277,4 +283,88 @@ TEST_CASE("KalmanFilter: the steady-state gain needs a detectable pair") {
           EstimationStatus::Success);
   CHECK(kf.use_steady_state_gain() == EstimationStatus::NotConverged);
   CHECK(kf.gain_mode() == ampc::KalmanGainMode::TimeVarying);
+}
+
+// The numeric domain (docs/robustness.md): just inside it the filter works as usual (P stays
+// symmetric positive semidefinite), just outside every entry point returns InvalidInput and
+// changes nothing — a step with such a y does not even predict.
+TEST_CASE_TEMPLATE("KalmanFilter: the edges of the numeric domain", Scalar, double, float) {
+  using Domain = ampc::NumericDomain<Scalar>;
+  using Filter = ampc::KalmanFilter<4, 2, 2, Scalar>;
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  const Scalar above = std::nextafter(Domain::max_magnitude, inf);
+  const Scalar below = std::nextafter(Domain::min_magnitude, Scalar(0));
+  const auto sys = ampc::test::oscillator_pair<Scalar>();
+  const ampc::Matrix<4, 4, Scalar> q = process_noise().cast<Scalar>();
+  const ampc::Matrix<2, 2, Scalar> r = measurement_noise().cast<Scalar>();
+  const ampc::Vector<2, Scalar> u(Scalar(0.1), Scalar(0.2)), y(Scalar(0.3), Scalar(0.4));
+
+  // Just inside: entries at m (smallest) next to ordinary ones; inputs and measurements at
+  // both edges.
+  Filter kf;
+  auto sys_tiny = sys;
+  sys_tiny.B(0, 1) = Domain::min_magnitude;
+  ampc::Matrix<4, 4, Scalar> q_tiny = q;
+  q_tiny(0, 0) = Domain::min_magnitude;
+  REQUIRE(kf.configure(sys_tiny, q_tiny, r) == EstimationStatus::Success);
+  const auto psd = [&] {
+    const Eigen::SelfAdjointEigenSolver<ampc::Matrix<4, 4, Scalar>> eig(kf.covariance());
+    return kf.covariance() == kf.covariance().transpose() &&
+           eig.eigenvalues().minCoeff() >= -Scalar(1e-6) * eig.eigenvalues().cwiseAbs().maxCoeff();
+  };
+  REQUIRE(kf.step(ampc::Vector<2, Scalar>(Domain::min_magnitude, -Domain::min_magnitude),
+                  ampc::Vector<2, Scalar>(-Domain::min_magnitude, 0)) == EstimationStatus::Success);
+  CHECK(psd());
+  REQUIRE(kf.step(ampc::Vector<2, Scalar>(Domain::max_magnitude, 0), u) ==
+          EstimationStatus::Success);
+  CHECK(kf.state().allFinite());
+  CHECK(psd());
+  CHECK(kf.nis() >= 0);
+
+  // Just outside.
+  REQUIRE(kf.configure(sys, q, r) == EstimationStatus::Success);
+  REQUIRE(kf.reset(ampc::Vector<4, Scalar>(1, 2, 3, 4),
+                   Scalar(0.5) * ampc::Matrix<4, 4, Scalar>::Identity()) ==
+          EstimationStatus::Success);
+  REQUIRE(kf.step(y, u) == EstimationStatus::Success);
+  const Filter before = kf;
+  const auto unchanged = [&] {
+    return kf.state() == before.state() && kf.covariance() == before.covariance() &&
+           kf.innovation() == before.innovation() && kf.nis() == before.nis() &&
+           kf.model().A == before.model().A && kf.process_noise() == before.process_noise() &&
+           kf.measurement_noise() == before.measurement_noise() && kf.is_configured();
+  };
+  auto model = sys;
+  model.A(0, 1) = above;
+  CHECK(kf.configure(model, q, r) == EstimationStatus::InvalidInput);
+  model = sys;
+  model.D(1, 0) = -below;
+  CHECK(kf.configure(model, q, r) == EstimationStatus::InvalidInput);
+  model = sys;
+  model.dt = below;
+  CHECK(kf.configure(model, q, r) == EstimationStatus::InvalidInput);
+  ampc::Matrix<4, 4, Scalar> q_out = q;
+  q_out(0, 0) = below;
+  CHECK(kf.configure(sys, q_out, r) == EstimationStatus::InvalidInput);
+  ampc::Matrix<2, 2, Scalar> r_out = r;
+  r_out(1, 1) = above;
+  CHECK(kf.configure(sys, q, r_out) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(kf.reset(ampc::Vector<4, Scalar>(above, 0, 0, 0), ampc::Matrix<4, 4, Scalar>::Identity()) ==
+        EstimationStatus::InvalidInput);
+  ampc::Matrix<4, 4, Scalar> p_out = ampc::Matrix<4, 4, Scalar>::Identity();
+  p_out(2, 3) = p_out(3, 2) = below;
+  CHECK(kf.reset(ampc::Vector<4, Scalar>::Zero(), p_out) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(kf.predict(ampc::Vector<2, Scalar>(0, above)) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(kf.update(y, ampc::Vector<2, Scalar>(below, 0)) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(kf.update(ampc::Vector<2, Scalar>(-above, 0), u) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(kf.step(ampc::Vector<2, Scalar>(0, below), u) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());  // not even the prediction
+  CHECK(kf.step(y, ampc::Vector<2, Scalar>(above, 0)) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(std::string(ampc::to_string(EstimationStatus::InvalidInput)) == "InvalidInput");
 }

@@ -208,3 +208,64 @@ TEST_CASE("UnscentedKalmanFilter: a degenerate covariance is regularized, never 
   // x₁ = x₂ = x₃ and one unit measurement with unit prior: the posterior mean is 0.25 each.
   CHECK((ukf.state() - ampc::Vector<3>::Constant(0.25)).norm() <= 1e-6);
 }
+
+// The numeric domain (docs/robustness.md): just inside it the filter works, just outside every
+// entry point returns InvalidInput and changes nothing.
+TEST_CASE("UnscentedKalmanFilter: the edges of the numeric domain") {
+  using Domain = ampc::NumericDomain<double>;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double above = std::nextafter(Domain::max_magnitude, inf);
+  const double below = std::nextafter(Domain::min_magnitude, 0.0);
+  const auto sys = ampc::test::oscillator_pair();
+  auto ukf =
+      ampc::make_unscented_kalman_filter<4, 2, 2>(linear_process(sys), linear_measurement(sys));
+  const ampc::Matrix<2, 2> r = 1e-3 * ampc::Matrix<2, 2>::Identity();
+  const ampc::Vector<2> u(0.1, 0.2), y(0.3, 0.4);
+
+  // Just inside: Q with an entry at m, inputs and measurements at both edges.
+  ampc::Matrix<4, 4> q_tiny = process_noise();
+  q_tiny(1, 1) = Domain::min_magnitude;
+  REQUIRE(ukf.configure(q_tiny, r) == EstimationStatus::Success);
+  REQUIRE(ampc::succeeded(ukf.step(ampc::Vector<2>(Domain::min_magnitude, 0.0),
+                                   ampc::Vector<2>(0.0, -Domain::min_magnitude))));
+  REQUIRE(ampc::succeeded(ukf.step(ampc::Vector<2>(0.0, -Domain::max_magnitude), u)));
+  CHECK(ukf.state().allFinite());
+  CHECK(ukf.covariance() == ukf.covariance().transpose());
+  CHECK(ampc::succeeded(ukf.set_state(ampc::Vector<4>::Constant(Domain::max_magnitude))));
+
+  // Just outside.
+  REQUIRE(ukf.configure(process_noise(), r) == EstimationStatus::Success);
+  REQUIRE(ukf.reset(ampc::Vector<4>(1, 2, 3, 4), 0.5 * ampc::Matrix<4, 4>::Identity()) ==
+          EstimationStatus::Success);
+  REQUIRE(ukf.step(y, u) == EstimationStatus::Success);
+  const auto state = ukf.state();
+  const auto covariance = ukf.covariance();
+  const double nis = ukf.nis();
+  const auto unchanged = [&] {
+    return ukf.state() == state && ukf.covariance() == covariance && ukf.nis() == nis &&
+           ukf.process_noise() == process_noise() && ukf.measurement_noise() == r &&
+           ukf.parameters().alpha == 1.0 && ukf.is_configured();
+  };
+  ampc::Matrix<4, 4> q_out = process_noise();
+  q_out(3, 3) = above;
+  CHECK(ukf.configure(q_out, r) == EstimationStatus::InvalidInput);
+  CHECK(ukf.configure(process_noise(), below * ampc::Matrix<2, 2>::Identity()) ==
+        EstimationStatus::InvalidInput);
+  CHECK(ukf.configure(process_noise(), r, {below, 2.0, 0.0}) == EstimationStatus::InvalidInput);
+  CHECK(ukf.configure(process_noise(), r, {1.0, above, 0.0}) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(ukf.reset(ampc::Vector<4>(0, -below, 0, 0), ampc::Matrix<4, 4>::Identity()) ==
+        EstimationStatus::InvalidInput);
+  CHECK(ukf.reset(ampc::Vector<4>::Zero(), above * ampc::Matrix<4, 4>::Identity()) ==
+        EstimationStatus::InvalidInput);
+  CHECK(ukf.set_state(ampc::Vector<4>(0, 0, above, 0)) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(ukf.predict(ampc::Vector<2>(below, 0.0)) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(ukf.update(ampc::Vector<2>(0.0, above), u) == EstimationStatus::InvalidInput);
+  CHECK(ukf.update(y, ampc::Vector<2>(-above, 0.0)) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+  CHECK(ukf.step(ampc::Vector<2>(below, 0.0), u) == EstimationStatus::InvalidInput);
+  CHECK(ukf.step(y, ampc::Vector<2>(0.0, below)) == EstimationStatus::InvalidInput);
+  CHECK(unchanged());
+}

@@ -2,6 +2,7 @@
 /// @file
 /// Continuous and discrete linear time-invariant state-space models.
 
+#include <ampc/core/numeric_domain.hpp>
 #include <ampc/core/types.hpp>
 
 #include <cmath>
@@ -77,6 +78,11 @@ struct DiscreteStateSpace {
   [[nodiscard]] bool is_finite() const noexcept {
     return A.allFinite() && B.allFinite() && C.allFinite() && D.allFinite() && std::isfinite(dt) &&
            dt > Scalar(0);
+  }
+  /// True when every finite entry of A, B, C, D and dt lies in the @ref NumericDomain.
+  [[nodiscard]] bool is_in_numeric_domain() const noexcept {
+    return in_numeric_domain(A) && in_numeric_domain(B) && in_numeric_domain(C) &&
+           in_numeric_domain(D) && NumericDomain<Scalar>::contains(dt);
   }
 };
 

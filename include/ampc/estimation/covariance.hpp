@@ -5,6 +5,7 @@
 
 #include <ampc/core/cholesky.hpp>
 #include <ampc/core/matrix_checks.hpp>
+#include <ampc/core/numeric_domain.hpp>
 #include <ampc/core/types.hpp>
 #include <ampc/estimation/estimation_status.hpp>
 
@@ -82,13 +83,16 @@ template <int N, typename Scalar>
 }
 
 /// Stores an initial estimate for a filter's `reset`: x0 finite and P0 symmetric positive
-/// definite, else nothing changes.
-/// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite
+/// definite, both in the `NumericDomain`, else nothing changes.
+/// @return Success, NonFiniteInput (non-finite x0), InvalidInput (outside the domain) or
+///         CovarianceNotPositiveDefinite
 template <int N, typename Scalar>
 [[nodiscard]] EstimationStatus assign_estimate(const Vector<N, Scalar>& x0,
                                                const Matrix<N, N, Scalar>& P0, Vector<N, Scalar>& x,
                                                Matrix<N, N, Scalar>& p) noexcept {
   if (!all_finite(x0)) return EstimationStatus::NonFiniteInput;
+  if (!all_finite(P0)) return EstimationStatus::CovarianceNotPositiveDefinite;
+  if (!in_numeric_domain(x0) || !in_numeric_domain(P0)) return EstimationStatus::InvalidInput;
   if (!is_positive_definite(P0)) return EstimationStatus::CovarianceNotPositiveDefinite;
   x = x0;
   p = P0;

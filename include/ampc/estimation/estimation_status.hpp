@@ -28,6 +28,8 @@ enum class EstimationStatus {
                  ///< not stabilizable/detectable)
   ConstraintsInfeasible,  ///< an estimate projection found its constraint set empty; the
                           ///< estimate was not changed
+  InvalidInput,           ///< a finite argument outside the `NumericDomain` (a denormal, or beyond
+                          ///< ≈ 2.6e151 in double); nothing was changed
 };
 
 /// True for `EstimationStatus::Success` and `EstimationStatus::Regularized`, the two
@@ -63,6 +65,8 @@ enum class EstimationStatus {
       return "NotConverged";
     case EstimationStatus::ConstraintsInfeasible:
       return "ConstraintsInfeasible";
+    case EstimationStatus::InvalidInput:
+      return "InvalidInput";
   }
   return "Unknown";
 }

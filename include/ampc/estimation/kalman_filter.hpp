@@ -62,10 +62,15 @@ class KalmanFilter {
   /// @param model discrete model (A, B, C, D), finite, dt > 0
   /// @param Q     Nx×Nx process-noise covariance, symmetric positive semidefinite
   /// @param R     Ny×Ny measurement-noise covariance, symmetric positive definite
-  /// @return Success, InvalidModel or InvalidCovariance (then nothing changes)
+  /// @return Success, InvalidModel, InvalidCovariance, or InvalidInput for a finite entry
+  ///         outside the `NumericDomain` (then nothing changes)
   [[nodiscard]] EstimationStatus configure(const Model& model, const StateCovariance& Q,
                                            const OutputCovariance& R) noexcept {
     if (!model.is_finite()) return EstimationStatus::InvalidModel;
+    if (!all_finite(Q) || !all_finite(R)) return EstimationStatus::InvalidCovariance;
+    if (!model.is_in_numeric_domain() || !in_numeric_domain(Q) || !in_numeric_domain(R)) {
+      return EstimationStatus::InvalidInput;
+    }
     if (!detail::is_positive_semidefinite(Q) || !detail::is_positive_definite(R)) {
       return EstimationStatus::InvalidCovariance;
     }
@@ -83,7 +88,8 @@ class KalmanFilter {
   /// steady-state covariance at the next predict or update).
   /// @param x0 Nx initial estimate, finite
   /// @param P0 Nx×Nx initial covariance, symmetric positive definite
-  /// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite
+  /// @return Success, NonFiniteInput (non-finite x0), InvalidInput (an entry outside the
+  ///         `NumericDomain`) or CovarianceNotPositiveDefinite
   [[nodiscard]] EstimationStatus reset(const StateVector& x0, const StateCovariance& P0) noexcept {
     return detail::assign_estimate(x0, P0, x_, p_);
   }
@@ -129,12 +135,13 @@ class KalmanFilter {
   /// Time update with the input applied over the coming sample:
   /// \f$\hat x \leftarrow A\hat x + B u,\ P \leftarrow A P A^T + Q\f$.
   /// @param u Nu input, finite
-  /// @return Success, NotConfigured, NonFiniteInput, NumericalIssue (overflow) or
-  ///         CovarianceNotPositiveDefinite (round-off made P indefinite); on failure nothing
-  ///         changes
+  /// @return Success, NotConfigured, NonFiniteInput, InvalidInput (u outside the
+  ///         `NumericDomain`), NumericalIssue (overflow) or CovarianceNotPositiveDefinite
+  ///         (round-off made P indefinite); on failure nothing changes
   [[nodiscard]] EstimationStatus predict(const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
+    if (!in_numeric_domain(u)) return EstimationStatus::InvalidInput;
     const StateVector x = model_.A * x_ + model_.B * u;
     if (!all_finite(x)) return EstimationStatus::NumericalIssue;
     if (mode_ == KalmanGainMode::SteadyState) {
@@ -157,13 +164,15 @@ class KalmanFilter {
   /// is consistent).
   /// @param y Ny measurement, finite
   /// @param u Nu input in effect when y was measured (enters through D), finite
-  /// @return Success, NotConfigured, NonFiniteInput (u or y),
-  ///         InnovationNotPositiveDefinite, CovarianceNotPositiveDefinite (round-off made the
-  ///         Joseph-form P indefinite) or NumericalIssue; on failure nothing changes
+  /// @return Success, NotConfigured, NonFiniteInput (u or y), InvalidInput (u or y outside the
+  ///         `NumericDomain`), InnovationNotPositiveDefinite, CovarianceNotPositiveDefinite
+  ///         (round-off made the Joseph-form P indefinite) or NumericalIssue; on failure
+  ///         nothing changes
   [[nodiscard]] EstimationStatus update(const OutputVector& y, const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
     if (!all_finite(y)) return EstimationStatus::NonFiniteInput;
+    if (!in_numeric_domain(u) || !in_numeric_domain(y)) return EstimationStatus::InvalidInput;
     const OutputVector nu = y - model_.C * x_ - model_.D * u;
     if (mode_ == KalmanGainMode::SteadyState) {
       const StateVector x = x_ + steady_.gain * nu;
@@ -192,10 +201,14 @@ class KalmanFilter {
 
   /// One sample: `predict` with u (the input applied since the previous sample), then
   /// `update` with (y, u). A rejected update (e.g. a NaN measurement) keeps the prediction,
-  /// which is the right estimate for a lost sample; its status is returned.
+  /// which is the right estimate for a lost sample; its status is returned. A finite y outside
+  /// the `NumericDomain` is a caller error, not a lost sample: InvalidInput before the
+  /// prediction, nothing changes.
   /// @param y Ny measurement at the new sample, @param u Nu input
-  /// @return the predict status if it failed (nothing changed), else the update status
+  /// @return InvalidInput (see above), the predict status if it failed (nothing changed), else
+  ///         the update status
   [[nodiscard]] EstimationStatus step(const OutputVector& y, const InputVector& u) noexcept {
+    if (configured_ && !in_numeric_domain(y)) return EstimationStatus::InvalidInput;
     const EstimationStatus predicted = predict(u);
     if (predicted != EstimationStatus::Success) return predicted;
     return update(y, u);

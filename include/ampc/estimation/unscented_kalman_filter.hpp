@@ -90,10 +90,16 @@ class UnscentedKalmanFilter {
   /// @param Q Nx×Nx process-noise covariance, symmetric positive semidefinite
   /// @param R Ny×Ny measurement-noise covariance, symmetric positive definite
   /// @param parameters α, β, κ (defaults documented at `UnscentedParameters`)
-  /// @return Success, InvalidCovariance or InvalidParameters (then nothing changes)
+  /// @return Success, InvalidCovariance, InvalidParameters, or InvalidInput for a finite
+  ///         entry of Q, R, α, β or κ outside the `NumericDomain` (then nothing changes)
   [[nodiscard]] EstimationStatus configure(
       const StateCovariance& Q, const OutputCovariance& R,
       const UnscentedParameters<Scalar>& parameters = {}) noexcept {
+    if (!all_finite(Q) || !all_finite(R)) return EstimationStatus::InvalidCovariance;
+    const Vector<3, Scalar> transform(parameters.alpha, parameters.beta, parameters.kappa);
+    if (!in_numeric_domain(Q) || !in_numeric_domain(R) || !in_numeric_domain(transform)) {
+      return EstimationStatus::InvalidInput;
+    }
     if (!detail::is_positive_semidefinite(Q) || !detail::is_positive_definite(R)) {
       return EstimationStatus::InvalidCovariance;
     }
@@ -113,7 +119,8 @@ class UnscentedKalmanFilter {
   /// Sets the estimate and its covariance.
   /// @param x0 Nx initial estimate, finite
   /// @param P0 Nx×Nx initial covariance, symmetric positive definite
-  /// @return Success, NonFiniteInput (non-finite x0) or CovarianceNotPositiveDefinite
+  /// @return Success, NonFiniteInput (non-finite x0), InvalidInput (an entry outside the
+  ///         `NumericDomain`) or CovarianceNotPositiveDefinite
   [[nodiscard]] EstimationStatus reset(const StateVector& x0, const StateCovariance& P0) noexcept {
     const EstimationStatus status = detail::assign_estimate(x0, P0, x_, p_);
     if (status == EstimationStatus::Success) p_factor_valid_ = false;
@@ -123,21 +130,24 @@ class UnscentedKalmanFilter {
   /// Replaces the estimate and keeps its covariance, e.g. with the projection of the estimate
   /// onto constraints (`EstimateProjection`) after an update.
   /// @param x Nx new estimate, finite
-  /// @return Success, or NonFiniteInput (nothing changes) for a non-finite x
+  /// @return Success, or NonFiniteInput / InvalidInput (nothing changes) for a non-finite x or
+  ///         one outside the `NumericDomain`
   [[nodiscard]] EstimationStatus set_state(const StateVector& x) noexcept {
     if (!all_finite(x)) return EstimationStatus::NonFiniteInput;
+    if (!in_numeric_domain(x)) return EstimationStatus::InvalidInput;
     x_ = x;
     return EstimationStatus::Success;
   }
 
   /// Time update through f with the input applied over the coming sample.
   /// @param u Nu input, finite
-  /// @return Success, Regularized, NotConfigured, NonFiniteInput,
-  ///         CovarianceNotPositiveDefinite or NumericalIssue (f returned NaN/Inf); on failure
-  ///         nothing changes
+  /// @return Success, Regularized, NotConfigured, NonFiniteInput, InvalidInput (u outside the
+  ///         `NumericDomain`), CovarianceNotPositiveDefinite or NumericalIssue (f returned
+  ///         NaN/Inf); on failure nothing changes
   [[nodiscard]] EstimationStatus predict(const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
+    if (!in_numeric_domain(u)) return EstimationStatus::InvalidInput;
     const EstimationStatus drawn = draw_sigma_points();
     if (!succeeded(drawn)) return drawn;
     for (int i = 0; i < num_sigma_points; ++i) propagated_.col(i) = f_(sigma_.point(i), u);
@@ -156,13 +166,14 @@ class UnscentedKalmanFilter {
   /// Measurement update through h; stores the innovation ν = y − ŷ, S, K and NIS.
   /// @param y Ny measurement, finite
   /// @param u Nu input in effect when y was measured, finite
-  /// @return Success, Regularized, NotConfigured, NonFiniteInput (u or y),
-  ///         CovarianceNotPositiveDefinite, InnovationNotPositiveDefinite or NumericalIssue;
-  ///         on failure nothing changes
+  /// @return Success, Regularized, NotConfigured, NonFiniteInput (u or y), InvalidInput (u or y
+  ///         outside the `NumericDomain`), CovarianceNotPositiveDefinite,
+  ///         InnovationNotPositiveDefinite or NumericalIssue; on failure nothing changes
   [[nodiscard]] EstimationStatus update(const OutputVector& y, const InputVector& u) noexcept {
     if (!configured_) return EstimationStatus::NotConfigured;
     if (!all_finite(u)) return EstimationStatus::NonFiniteInput;
     if (!all_finite(y)) return EstimationStatus::NonFiniteInput;
+    if (!in_numeric_domain(u) || !in_numeric_domain(y)) return EstimationStatus::InvalidInput;
     const EstimationStatus drawn = draw_sigma_points();
     if (!succeeded(drawn)) return drawn;
     for (int i = 0; i < num_sigma_points; ++i) measured_.col(i) = h_(sigma_.point(i), u);
@@ -196,9 +207,11 @@ class UnscentedKalmanFilter {
 
   /// One sample: `predict` with u, then `update` with (y, u). A rejected update keeps the
   /// prediction (right for a lost sample) and returns its status; otherwise Regularized if
-  /// either half needed jitter, else Success.
+  /// either half needed jitter, else Success. A finite y outside the `NumericDomain` is a
+  /// caller error, not a lost sample: InvalidInput before the prediction, nothing changes.
   /// @param y Ny measurement at the new sample, @param u Nu input
   [[nodiscard]] EstimationStatus step(const OutputVector& y, const InputVector& u) noexcept {
+    if (configured_ && !in_numeric_domain(y)) return EstimationStatus::InvalidInput;
     const EstimationStatus predicted = predict(u);
     if (!succeeded(predicted)) return predicted;
     const EstimationStatus updated = update(y, u);
