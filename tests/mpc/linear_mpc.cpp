@@ -238,7 +238,7 @@ TEST_CASE(
   CHECK(std::abs(r.u(1)) <= 0.1);
 }
 
-TEST_CASE("LinearMpc: a pinned input (u_min = u_max) and denormal or tiny data are solved") {
+TEST_CASE("LinearMpc: a pinned input (u_min = u_max) and tiny data are solved, denormals refused") {
   using Mpc = ampc::LinearMpc<3, 2, 2, 10, 3>;
   const auto sys =
       ampc::test::to_fixed<3, 2, 2, double>(ampc::test::random_model(3, 2, 2, 0, 0.9, 11u));
@@ -261,17 +261,25 @@ TEST_CASE("LinearMpc: a pinned input (u_min = u_max) and denormal or tiny data a
     x = sys.next_state(x, u);
   }
 
-  // Denormal and tiny states, reference and previous input are ordinary numbers: a finite,
-  // solved step whose input is as tiny as the data (the problem is linear in them).
+  // Tiny states, reference and previous input inside the numeric domain are ordinary numbers: a
+  // finite, solved step whose input is as tiny as the data (the problem is linear in them).
+  // Denormals and values below the domain are refused (InvalidInput, the safe input).
   tuning.input_limits = {};
   REQUIRE(mpc->configure(sys, tuning) == MpcStatus::Success);
-  for (const double tiny : {4.9e-324, 1e-310, 1e-200}) {
+  for (const double tiny : {1e-100, 1e-150, ampc::NumericDomain<double>::min_magnitude}) {
     CAPTURE(tiny);
     const auto& r = mpc->step(Mpc::StateVector::Constant(tiny), Mpc::OutputSequence::Constant(tiny),
                               Mpc::InputVector::Constant(tiny));
     CHECK(r.status == MpcStatus::Success);
     CHECK(r.u.allFinite());
-    CHECK(r.u.cwiseAbs().maxCoeff() <= 1e6 * tiny + 1e-300);
+    CHECK(r.u.cwiseAbs().maxCoeff() <= 1e6 * tiny);
+  }
+  for (const double tiny : {4.9e-324, 1e-310, 1e-200}) {
+    CAPTURE(tiny);
+    const auto& r = mpc->step(Mpc::StateVector::Constant(tiny), Mpc::OutputSequence::Constant(tiny),
+                              Mpc::InputVector::Constant(tiny));
+    CHECK(r.status == MpcStatus::InvalidInput);
+    CHECK(r.u == Mpc::InputVector::Constant(tiny));  // the safe input: no limits, held
   }
 }
 
@@ -356,6 +364,7 @@ TEST_CASE("MpcStatus and OutputWindow names") {
   CHECK(std::string(ampc::to_string(MpcStatus::InvalidWeights)) == "InvalidWeights");
   CHECK(std::string(ampc::to_string(MpcStatus::InvalidLimits)) == "InvalidLimits");
   CHECK(std::string(ampc::to_string(MpcStatus::NotConfigured)) == "NotConfigured");
+  CHECK(std::string(ampc::to_string(MpcStatus::InvalidInput)) == "InvalidInput");
   CHECK(std::string(ampc::to_string(OutputWindow::NextStep)) == "NextStep");
 }
 
@@ -391,4 +400,93 @@ TEST_CASE("LinearMpc: step(x, Y_d) continues from the controller's own last inpu
   const auto& next = own->step(x, reference, overridden);
   CHECK(own->last_input() == next.u);
   CHECK(((next.u - overridden).array().abs() <= 0.1 + 1e-12).all());  // one move from it
+}
+
+// The numeric domain (docs/robustness.md): just inside it the step holds its limits, just outside
+// configure refuses (not configured) and step gives InvalidInput with the safe input, the QP's
+// warm start untouched.
+TEST_CASE_TEMPLATE("LinearMpc: the edges of the numeric domain", Scalar, double, float) {
+  using Mpc = ampc::LinearMpc<3, 2, 2, 10, 3, Scalar, 2>;
+  using Domain = ampc::NumericDomain<Scalar>;
+  const Scalar inf = ampc::infinity<Scalar>;
+  const Scalar above = std::nextafter(Domain::max_magnitude, inf);
+  const Scalar below = std::nextafter(Domain::min_magnitude, Scalar(0));
+  const auto sys =
+      ampc::test::to_fixed<3, 2, 2, Scalar>(ampc::test::random_model(3, 2, 2, 0, 0.9, 9u));
+  const auto mpc = std::make_unique<Mpc>();
+  typename Mpc::Tuning tuning;
+  tuning.input_limits.u_min << -1, -Domain::max_magnitude;  // an edge as a limit
+  tuning.input_limits.u_max << 1, inf;                      // ±∞: no limit
+  tuning.input_limits.du_min << -Scalar(0.1), -Domain::min_magnitude;
+  tuning.input_limits.du_max << Scalar(0.1), Scalar(0.1);
+  tuning.output_limits.y_max << Scalar(2), inf;
+  auto tiny_model = sys;
+  tiny_model.B(2, 1) = Domain::min_magnitude;
+  REQUIRE(mpc->configure(tiny_model, tuning) == MpcStatus::Success);
+  const auto y_ref = Mpc::constant_reference(ampc::Vector<2, Scalar>(Scalar(0.5), Scalar(-0.5)));
+  typename Mpc::StateVector x = Mpc::StateVector::Constant(Scalar(0.1));
+  x(1) = Domain::min_magnitude;
+  const typename Mpc::InputVector u_prev(Scalar(0.2), -Domain::min_magnitude);
+  const auto& r = mpc->step(x, y_ref, u_prev);
+  REQUIRE(r.status == MpcStatus::Success);
+  const auto& l = tuning.input_limits;
+  const Scalar tol = std::is_same_v<Scalar, float> ? Scalar(1e-5) : Scalar(1e-9);
+  CHECK(((r.u.array() >= l.u_min.array() - tol) && (r.u.array() <= l.u_max.array() + tol)).all());
+  const typename Mpc::InputVector du = r.u - u_prev;
+  CHECK(((du.array() >= l.du_min.array() - tol) && (du.array() <= l.du_max.array() + tol)).all());
+  const int working_set = mpc->qp_solver().working_set_size();
+  const auto last = mpc->last_input();
+
+  // Just outside, step: each argument in turn.
+  const auto refused = [&](const typename Mpc::StateVector& xs,
+                           const typename Mpc::OutputSequence& ys,
+                           const typename Mpc::InputVector& us) {
+    const auto& bad = mpc->step(xs, ys, us);
+    CHECK(bad.status == MpcStatus::InvalidInput);
+    CHECK(bad.u == tuning.input_limits.safe_input(us));
+    CHECK(bad.u.allFinite());
+    CHECK(mpc->qp_solver().working_set_size() == working_set);
+    CHECK(mpc->is_configured());
+  };
+  typename Mpc::StateVector x_out = x;
+  x_out(0) = above;
+  refused(x_out, y_ref, last);
+  typename Mpc::OutputSequence y_out = y_ref;
+  y_out(5) = -below;
+  refused(x, y_out, last);
+  refused(x, y_ref, typename Mpc::InputVector(below, 0));
+  // Nothing else changed: the next step from the same input is the same step, warm.
+  const auto& again = mpc->step(x, y_ref, u_prev);
+  REQUIRE(again.status == MpcStatus::Success);
+  CHECK((again.u - r.u).cwiseAbs().maxCoeff() <= tol);
+
+  // Just outside, configure: the model, the weights, the limits, the soft limits' penalties.
+  const auto not_configured = [&](const auto& model, const auto& t) {
+    CHECK(mpc->configure(model, t) == MpcStatus::InvalidInput);
+    CHECK_FALSE(mpc->is_configured());
+  };
+  auto model = sys;
+  model.A(1, 2) = above;
+  not_configured(model, tuning);
+  model = sys;
+  model.C(0, 0) = below;
+  not_configured(model, tuning);
+  auto t = tuning;
+  t.Q(1, 1) = above;
+  not_configured(sys, t);
+  t = tuning;
+  t.R(0, 0) = below;
+  not_configured(sys, t);
+  t = tuning;
+  t.input_limits.u_max(1) = above;
+  not_configured(sys, t);
+  t = tuning;
+  t.input_limits.du_min(0) = -below;
+  not_configured(sys, t);
+  t = tuning;
+  t.output_limits.y_min(1) = -above;
+  not_configured(sys, t);
+  t = tuning;
+  t.output_limits.linear_penalty = below;
+  not_configured(sys, t);
 }

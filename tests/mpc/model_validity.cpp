@@ -351,10 +351,18 @@ TEST_CASE("model validity: NaN and overflowing models give InvalidModel; the fal
         ModelCheck::NonFinite);
   CHECK(f.adaptive->rejected_models() == 0);  // non-finite models fail, they are not counted
 
-  // A finite model that overflows the prediction: stable A, B = 1e200·B (H = ΘᵀQΘ overflows).
-  // It passes the policy, so the rebuild fails: InvalidModel, and the last accepted model is
-  // restored for later rejected models.
-  const auto& r1 = f.adaptive->step(f.sys.A, 1e200 * f.sys.B, s.x, s.y_ref, s.u_prev);
+  // 1e200·B is outside the numeric domain: refused before the model is used.
+  const auto& r_out = f.adaptive->step(f.sys.A, 1e200 * f.sys.B, s.x, s.y_ref, s.u_prev);
+  CHECK(r_out.status == MpcStatus::InvalidInput);
+  CHECK(r_out.u == safe.safe_input(s.u_prev));
+  CHECK(f.adaptive->accepted_B() == f.sys.B);
+  CHECK(f.adaptive->rejected_models() == 0);
+  // A finite model inside the domain that overflows the prediction: stable A, the largest
+  // entry of B at the domain's edge (H = ΘᵀQΘ overflows). It passes the policy, so the rebuild
+  // fails: InvalidModel, and the last accepted model is restored for later rejected models.
+  const ampc::Matrix<4, 2> b_huge =
+      ampc::NumericDomain<double>::max_magnitude / f.sys.B.cwiseAbs().maxCoeff() * f.sys.B;
+  const auto& r1 = f.adaptive->step(f.sys.A, b_huge, s.x, s.y_ref, s.u_prev);
   CHECK(r1.status == MpcStatus::InvalidModel);
   CHECK(r1.model_check == ModelCheck::NonFinite);  // the prediction is not finite
   CHECK(r1.u == safe.safe_input(s.u_prev));

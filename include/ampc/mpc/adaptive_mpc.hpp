@@ -49,7 +49,8 @@ class AdaptiveMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   /// @param model  nominal model of eq. 4–5; its C and D are used by every step (eq. 9)
   /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
   ///               (and the soft output limits when Pc > 0)
-  /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
+  /// @return Success, InvalidInput (an entry outside the `NumericDomain`), InvalidWeights,
+  ///         InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const Tuning& tuning) noexcept {
     return Base::configure(model, Matrix<Nx, 0, Scalar>(), tuning);
   }

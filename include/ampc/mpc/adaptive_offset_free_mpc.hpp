@@ -43,7 +43,8 @@ class AdaptiveOffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, 
   /// @param model  nominal model; its C and D are used by every step
   /// @param E      disturbance input matrix (Nx×Nd), constant
   /// @param tuning as for @ref OffsetFreeMpc::configure
-  /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
+  /// @return Success, InvalidInput (an entry outside the `NumericDomain`), InvalidWeights,
+  ///         InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const DisturbanceMatrix& E,
                                     const Tuning& tuning) noexcept {
     return Base::configure(model, E, tuning);

@@ -6,6 +6,7 @@
 /// with the arguments of their formulation.
 
 #include <ampc/core/model_status.hpp>
+#include <ampc/core/numeric_domain.hpp>
 #include <ampc/core/state_space.hpp>
 #include <ampc/core/types.hpp>
 #include <ampc/mpc/condensing.hpp>
@@ -98,10 +99,13 @@ class CondensedMpc {
   /// @param E      disturbance input matrix (Nx×Nd; E = B models input disturbances)
   /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
   ///               and, when Pc > 0, the soft output limits
-  /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
+  /// @return Success, InvalidInput (a finite entry of the model, E or the tuning outside the
+  ///         @ref NumericDomain; ±∞ limits are "no limit"), InvalidWeights, InvalidLimits or
+  ///         InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const DisturbanceMatrix& E,
                                     const Tuning& tuning) noexcept {
     configured_ = false;
+    if (!setup_in_domain(model, E, tuning)) return MpcStatus::InvalidInput;
     if (!detail::weights_are_valid(tuning)) return MpcStatus::InvalidWeights;
     if (!tuning.input_limits.is_valid()) return MpcStatus::InvalidLimits;
     if constexpr (Pc > 0) {
@@ -152,7 +156,10 @@ class CondensedMpc {
   /// rebuilds the prediction and H and solves with a fresh factorization, a rejected one is not
   /// used — the step predicts with the last accepted model and its factorization and reports
   /// the rejection in `MpcResult::model_check`. Warm-started from the previous working set
-  /// either way. A non-finite or overflowing model gives InvalidModel with the safe input.
+  /// either way. A non-finite or overflowing model gives InvalidModel with the safe input; a
+  /// finite (A, B) or argument outside the @ref NumericDomain gives InvalidInput with the safe
+  /// input before the model is used (`MpcResult::model_check` holds the policy's verdict on
+  /// (A, B), which is not counted as a rejection).
   [[nodiscard]] const Result& step(const StateMatrix& A, const InputMatrix& B, const StateVector& x,
                                    const DisturbanceVector& d,
                                    const OutputSequence& y_ref) noexcept {
@@ -166,6 +173,10 @@ class CondensedMpc {
     const ModelCheck check = validity_.check(A, B, nominal_A_, nominal_B_, radius_bound_);
     result_.model_check = check;
     if (check == ModelCheck::NonFinite) return fail(MpcStatus::InvalidModel, x, d, u_applied);
+    if (!in_numeric_domain(A) || !in_numeric_domain(B) ||
+        !arguments_in_domain(x, d, y_ref, u_applied)) {
+      return fail(MpcStatus::InvalidInput, x, d, u_applied);
+    }
     if (check != ModelCheck::Accepted) {
       ++rejected_models_;
       return checked_step(x, d, y_ref, u_applied, /*refactorize=*/false);
@@ -234,6 +245,33 @@ class CondensedMpc {
  private:
   static constexpr int upper_row(int j, int i) noexcept { return num_moves + 2 * (j * Ny + i); }
 
+  /// The setup data in the numeric domain (NaN and ±∞ are judged by the later checks).
+  [[nodiscard]] static bool setup_in_domain(const Model& model, const DisturbanceMatrix& E,
+                                            const Tuning& tuning) noexcept {
+    const InputLimits<Nu, Scalar>& limits = tuning.input_limits;
+    bool in_domain = in_numeric_domain(model.A) && in_numeric_domain(model.B) &&
+                     in_numeric_domain(model.C) && in_numeric_domain(model.D) &&
+                     in_numeric_domain(E) && in_numeric_domain(tuning.Q) &&
+                     in_numeric_domain(tuning.R) && in_numeric_domain(limits.u_min) &&
+                     in_numeric_domain(limits.u_max) && in_numeric_domain(limits.du_min) &&
+                     in_numeric_domain(limits.du_max);
+    if constexpr (Pc > 0) {
+      const OutputLimits<Ny, Scalar>& soft = tuning.output_limits;
+      in_domain = in_domain && in_numeric_domain(soft.y_min) && in_numeric_domain(soft.y_max) &&
+                  NumericDomain<Scalar>::contains(soft.linear_penalty) &&
+                  NumericDomain<Scalar>::contains(soft.quadratic_penalty);
+    }
+    return in_domain;
+  }
+
+  /// The per-step arguments in the numeric domain (after their finiteness check).
+  [[nodiscard]] static bool arguments_in_domain(const StateVector& x, const DisturbanceVector& d,
+                                                const OutputSequence& y_ref,
+                                                const InputVector& u_prev) noexcept {
+    return in_numeric_domain(x) && in_numeric_domain(d) && in_numeric_domain(y_ref) &&
+           in_numeric_domain(u_prev);
+  }
+
   void set_constant_problem_parts() noexcept {
     const InputLimits<Nu, Scalar>& limits = tuning_.input_limits;
     problem_ = Problem{};
@@ -287,6 +325,8 @@ class CondensedMpc {
     if (!(all_finite(x) && all_finite(d) && all_finite(y_ref) && all_finite(u_prev))) {
       return fail(MpcStatus::NonFiniteInput, x, d, u_prev);
     }
+    if (!arguments_in_domain(x, d, y_ref, u_prev))
+      return fail(MpcStatus::InvalidInput, x, d, u_prev);
     // Gradient Θᵀ Q̄ (Y_free − Y_d) = Fᵀ [x; Y_d; u_{k-1}; d] (eq. 7 / 15); Y_free is kept and
     // becomes the predicted output once Θ ΔU is added.
     OutputSequence& y = result_.predicted_outputs;

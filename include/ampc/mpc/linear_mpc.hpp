@@ -40,7 +40,8 @@ class LinearMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   /// @param model  discrete model of eq. 4–5 (dt is not used)
   /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
   ///               (and the soft output limits when Pc > 0)
-  /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
+  /// @return Success, InvalidInput (an entry outside the `NumericDomain`), InvalidWeights,
+  ///         InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const Tuning& tuning) noexcept {
     return Base::configure(model, Matrix<Nx, 0, Scalar>(), tuning);
   }

@@ -19,6 +19,8 @@ enum class MpcStatus {
   InvalidWeights,  ///< setup: Q not symmetric PSD, R not symmetric PD, or H not positive definite
   InvalidLimits,   ///< setup: crossed or NaN limits, Δu limits excluding 0, bad penalties
   NotConfigured,   ///< step before a successful configure: safe input
+  InvalidInput,    ///< a finite argument outside the `NumericDomain` (setup: not configured;
+                   ///< step: safe input)
 };
 
 /// Human-readable name of an @ref MpcStatus.
@@ -38,6 +40,8 @@ enum class MpcStatus {
       return "InvalidLimits";
     case MpcStatus::NotConfigured:
       return "NotConfigured";
+    case MpcStatus::InvalidInput:
+      return "InvalidInput";
   }
   return "Unknown";
 }

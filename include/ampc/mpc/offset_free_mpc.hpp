@@ -44,7 +44,8 @@ class OffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
   /// @param E      disturbance input matrix of eq. 13 (Nx×Nd); E = B models input disturbances
   /// @param tuning Q (Ny×Ny) and R (Nu×Nu) of eq. 6, input and Δu limits, the output window
   ///               (and the soft output limits when Pc > 0)
-  /// @return Success, InvalidWeights, InvalidLimits or InvalidModel (then not configured)
+  /// @return Success, InvalidInput (an entry outside the `NumericDomain`), InvalidWeights,
+  ///         InvalidLimits or InvalidModel (then not configured)
   [[nodiscard]] MpcStatus configure(const Model& model, const DisturbanceMatrix& E,
                                     const Tuning& tuning) noexcept {
     return Base::configure(model, E, tuning);
