@@ -468,3 +468,39 @@ TEST_CASE("transformation method: float instantiation") {
     CHECK(std::abs(r.outputs[0].cuts()[j].upper - (3 - mu) * (4 - mu)) <= 1e-5f);
   }
 }
+
+// The numeric domain (docs/robustness.md): every α-cut end point the model would see must lie
+// in it. Just inside the transformation runs; just outside (or a cut that interpolates below
+// it) it is refused as InvalidInput with the parameter's index, before any evaluation.
+TEST_CASE("transformation method: the edges of the numeric domain") {
+  using Domain = ampc::NumericDomain<double>;
+  const double big = Domain::max_magnitude, tiny = Domain::min_magnitude;
+  const auto reduced = fz::TransformationForm::Reduced;
+  const auto first = [](Span p) { return p[0]; };
+  const Params inside{{1.0, 2.0, 3.0}, {big / 2, big * 0.75, big}};
+  const auto ok = fz::transformation_method(inside, 2, first, reduced, serial());
+  REQUIRE(ok.status == fz::FuzzyStatus::Success);
+  CHECK(ok.outputs[0].support().upper == 3.0);
+  const Params crisp_tiny{{tiny, tiny, tiny}};
+  CHECK(fz::transformation_method(crisp_tiny, 2, first, reduced, serial()).status ==
+        fz::FuzzyStatus::Success);
+
+  const double above = std::nextafter(big, ampc::infinity<double>);
+  const double below = std::nextafter(tiny, 0.0);
+  int evaluations = 0;
+  const auto counting = [&evaluations](Span p) {
+    ++evaluations;
+    return p[0];
+  };
+  for (const Params& outside :
+       {Params{{1.0, 2.0, 3.0}, {1.0, 2.0, above}}, Params{{1.0, 2.0, 3.0}, {below, 1.0, 2.0}},
+        Params{{1.0, 2.0, 3.0}, {-below, -below, -below}},
+        Params{{1.0, 2.0, 3.0}, {1e-151, fz::Spread{0.999}}}}) {
+    const auto refused = fz::transformation_method(outside, 2, counting, reduced, serial());
+    CHECK(refused.status == fz::FuzzyStatus::InvalidInput);
+    CHECK(refused.failed_index == 1);
+    CHECK(refused.outputs.empty());
+  }
+  CHECK(evaluations == 0);
+  CHECK(std::string(fz::to_string(fz::FuzzyStatus::InvalidInput)) == "InvalidInput");
+}

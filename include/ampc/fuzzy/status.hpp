@@ -39,6 +39,8 @@ enum class FuzzyStatus {
   CheckpointMismatch,  ///< a checkpoint file is not ampc's, or belongs to another study or build
   RemoteResult,        ///< this process evaluated grid points for another one (MPI rank 0), which
                        ///< holds the result
+  InvalidInput,        ///< a parameter's α-cut end point lies outside the `NumericDomain` (see
+                       ///< `failed_index`)
 };
 
 /// Human-readable name of a @ref ampc::fuzzy::FuzzyStatus.
@@ -96,6 +98,8 @@ enum class FuzzyStatus {
       return "CheckpointMismatch";
     case FuzzyStatus::RemoteResult:
       return "RemoteResult";
+    case FuzzyStatus::InvalidInput:
+      return "InvalidInput";
   }
   return "Unknown";
 }

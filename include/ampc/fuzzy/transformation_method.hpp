@@ -3,6 +3,7 @@
 /// Hanss' transformation method (paper ref. [4]): propagates fuzzy parameters through an
 /// arbitrary model by evaluating it on a grid per α-level, in parallel.
 
+#include <ampc/core/numeric_domain.hpp>
 #include <ampc/fuzzy/checkpoint.hpp>
 #include <ampc/fuzzy/detail/evaluation.hpp>
 #include <ampc/fuzzy/detail/grid.hpp>
@@ -65,9 +66,9 @@ struct TransformationResult {
   std::size_t evaluations = 0;
   /// Grid points restored from the checkpoint instead of evaluated.
   std::size_t restored = 0;
-  /// InvalidParameter: index of the first invalid parameter. Model failures (NonFiniteOutput,
-  /// EmptyOutput, InconsistentOutputSize, ModelException): the lowest failing grid point,
-  /// whatever the thread count. npos otherwise.
+  /// InvalidParameter, InvalidInput: index of the first invalid parameter. Model failures
+  /// (NonFiniteOutput, EmptyOutput, InconsistentOutputSize, ModelException): the lowest failing
+  /// grid point, whatever the thread count. npos otherwise.
   std::size_t failed_index = npos;
   /// Model failures: the parameter values at that grid point (else empty).
   std::vector<Scalar> failed_point;
@@ -110,6 +111,19 @@ template <typename Params, typename Scalar = parameter_scalar_t<Params>>
     FuzzyResult<FuzzyNumber<Scalar>> decomposed = decompose(p, levels);
     if (!decomposed) {
       result.status = FuzzyStatus::InvalidParameter;
+      result.failed_index = index;
+      s.parameters.clear();
+      return result;
+    }
+    // The model sees these values: each must lie in the numeric domain, whatever kind of
+    // parameter produced it (one check for every FuzzyParameter).
+    bool in_domain = true;
+    for (const Interval<Scalar>& cut : decomposed.value.cuts()) {
+      in_domain = in_domain && NumericDomain<Scalar>::contains(cut.lower) &&
+                  NumericDomain<Scalar>::contains(cut.upper);
+    }
+    if (!in_domain) {
+      result.status = FuzzyStatus::InvalidInput;
       result.failed_index = index;
       s.parameters.clear();
       return result;
@@ -166,11 +180,12 @@ requires FuzzyParameter<std::ranges::range_value_t<Params>>
 /// @param options  progress callback, checkpoint, evaluation limit
 /// @param executor an @ref ampc::fuzzy::Executor
 /// @return status Success and K output fuzzy numbers, or the first problem found:
-///         NoParameters, InvalidLevels, InvalidParameter (see failed_index), TooManyEvaluations,
-///         EmptyOutput, InconsistentOutputSize, NonFiniteOutput, ModelException (see
-///         failed_index and failed_point), Cancelled, CallbackException, CheckpointIoError,
-///         CheckpointMismatch (see options.checkpoint->error()); RemoteResult in a process
-///         whose executor does not hold the results.
+///         NoParameters, InvalidLevels, InvalidParameter or InvalidInput (an α-cut end point
+///         outside the `NumericDomain`; see failed_index), TooManyEvaluations, EmptyOutput,
+///         InconsistentOutputSize, NonFiniteOutput, ModelException (see failed_index and
+///         failed_point), Cancelled, CallbackException, CheckpointIoError, CheckpointMismatch (see
+///         options.checkpoint->error()); RemoteResult in a process whose executor does not hold the
+///         results.
 template <std::ranges::forward_range Params, typename Model, Executor E>
 requires FuzzyParameter<std::ranges::range_value_t<Params>> &&
     FuzzyModel<Model, detail::parameter_scalar_t<Params>>
