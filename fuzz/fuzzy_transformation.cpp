@@ -1,9 +1,12 @@
 // Fuzz target: the transformation method with arbitrary triangular fuzzy numbers, levels and
 // forms. Contract: the status is a named enum value; Success means finite, nested output cuts
-// and exactly count_evaluations() model calls; any failure returns no outputs.
+// and exactly count_evaluations() model calls; any failure returns no outputs; the first
+// parameter that is invalid (InvalidParameter) or has an α-cut end point outside the numeric
+// domain (InvalidInput) is reported as such, with its index.
 #include <ampc/fuzzy/fuzzy.hpp>
 
 #include <fuzz_input.hpp>
+#include <fuzz_support.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -58,6 +61,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.max_evaluations = 100'000;
   const auto result = transformation_method(params, levels, model, form, options);
   require(std::strcmp(to_string(result.status), "Unknown") != 0);
+  if (levels >= 1) {  // parameters are read only after the levels are accepted
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const auto cuts = decompose(params[i], levels);
+      bool outside = false;
+      if (cuts) {
+        for (const auto& cut : cuts.value.cuts()) {
+          outside = outside || ampc::fuzz::outside_domain(cut.lower) ||
+                    ampc::fuzz::outside_domain(cut.upper);
+        }
+      }
+      if (!cuts || outside) {
+        require(result.status ==
+                    (cuts ? FuzzyStatus::InvalidInput : FuzzyStatus::InvalidParameter) &&
+                result.failed_index == i);
+        break;
+      }
+    }
+  }
   if (!result) {
     require(result.outputs.empty());
     return 0;

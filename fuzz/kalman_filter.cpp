@@ -3,7 +3,9 @@
 // (NaN, ±Inf, huge and denormal values included), sometimes in steady-state-gain mode.
 // Contract (fuzz/estimator_checks.hpp): named statuses; rejected calls change nothing;
 // accepted ones keep x̂ and P finite, P symmetric PSD; no allocation. Setup rejections must
-// leave the filter unconfigured, and an unconfigured filter answers NotConfigured.
+// leave the filter unconfigured, and an unconfigured filter answers NotConfigured. Finite
+// arguments outside the numeric domain give InvalidInput (a step with such a y rejects it
+// before predicting, so nothing changes).
 #include <ampc/estimation/kalman_filter.hpp>
 
 #include <estimator_checks.hpp>
@@ -67,12 +69,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Filter filter;
   const EstimationStatus configured = filter.configure(model, Q, R);
   require(ampc::fuzz::is_named(to_string(configured)), "configure status named");
+  const bool finite_setup = model.is_finite() && Q.allFinite() && R.allFinite();
+  if (finite_setup &&
+      ampc::fuzz::any_outside_domain(model.A, model.B, model.C, model.D, model.dt, Q, R)) {
+    require(configured == EstimationStatus::InvalidInput, "configure outside the domain");
+  }
   require(filter.is_configured() == (configured == EstimationStatus::Success),
           "configure failure leaves the filter unconfigured");
   ampc::Vector<Nx> x0;
   for (int i = 0; i < Nx; ++i) x0(i) = in.value();
-  const EstimationStatus reset = filter.reset(x0, covariance<Nx>(in, 1.0));
+  const ampc::Matrix<Nx, Nx> P0 = covariance<Nx>(in, 1.0);
+  const EstimationStatus reset = filter.reset(x0, P0);
   require(ampc::fuzz::is_named(to_string(reset)), "reset status named");
+  if (x0.allFinite() && P0.allFinite() && ampc::fuzz::any_outside_domain(x0, P0)) {
+    require(reset == EstimationStatus::InvalidInput, "reset outside the domain");
+  }
   if (!ampc::succeeded(reset)) {
     require(filter.state().isZero(0) && filter.covariance().isIdentity(0),
             "a rejected reset keeps the default estimate");
@@ -99,7 +110,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                    u(0), y(0), y(1));
     }
     Filter on_failure = filter;
-    if (op == 2) (void)on_failure.predict(u);  // a failed step keeps a successful prediction
+    // A failed step keeps a successful prediction, unless y is outside the domain (rejected
+    // before the prediction).
+    const bool y_outside = ampc::fuzz::outside_domain(y);
+    if (op == 2 && !(filter.is_configured() && y_outside)) (void)on_failure.predict(u);
     const EstimationStatus status = ampc::fuzz::checked_call(filter, on_failure, [&](Filter& f) {
       if (op == 0) return f.predict(u);
       if (op == 1) return f.update(y, u);
@@ -107,6 +121,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     });
     if (!filter.is_configured()) {
       require(status == EstimationStatus::NotConfigured, "unconfigured filter refuses");
+    } else if ((op == 2 && y_outside) ||
+               (u.allFinite() && (op == 0 || y.allFinite()) &&
+                (ampc::fuzz::outside_domain(u) || (op != 0 && y_outside)))) {
+      require(status == EstimationStatus::InvalidInput, "a call outside the domain");
     }
     if (op != 0 && status == EstimationStatus::Success) {  // update, or step (its update)
       // NIS may overflow to +Inf for an absurd measurement that the state still absorbs finitely

@@ -5,7 +5,9 @@
 // Contract: the status is a named value; u is finite for every status; Success means u is
 // within [u_min, u_max] and one move [du_min, du_max] from u_prev; a failure with a finite
 // u_prev inside the box returns the safe input, which satisfies both limits too; step
-// allocates nothing.
+// allocates nothing. Finite data outside the numeric domain gives InvalidInput (configure:
+// whatever else is wrong; step: after the NaN checks, the adaptive one after its NonFinite
+// model check).
 // The adaptive MPC's model validity guard (appended bytes of a round): the adapted model may be
 // made unstable, non-finite or overflowing, and the policy disabled, replaced by a random one
 // (valid or not) or given a box. Contract: a non-finite model is InvalidModel (NonFinite); a
@@ -49,7 +51,7 @@ ampc::Matrix<R, C> matrix(FuzzInput& in, double scale) {
 /// The contract of one step result for the limits it was configured with.
 template <typename Result>
 void check_step(const char* name, const Result& r, const Tuning& tuning,
-                const ampc::Vector<Nu>& u_prev, bool configured) {
+                const ampc::Vector<Nu>& u_prev, bool configured, bool outside_domain) {
   if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr) {
     const auto& l = tuning.input_limits;
     std::fprintf(stderr,
@@ -65,6 +67,9 @@ void check_step(const char* name, const Result& r, const Tuning& tuning,
   if (!configured) {
     require(r.status == ampc::MpcStatus::NotConfigured, "unconfigured controller refuses");
     return;
+  }
+  if (outside_domain) {
+    require(r.status == ampc::MpcStatus::InvalidInput, "a step outside the domain");
   }
   const auto& l = tuning.input_limits;
   const bool prev_inside = u_prev.allFinite() && (u_prev.array() >= l.u_min.array()).all() &&
@@ -111,8 +116,10 @@ void check_guard(const Adaptive& adaptive, const Result& r, const Result& r_line
         r.status == ampc::MpcStatus::InvalidModel && r.model_check == ampc::ModelCheck::NonFinite,
         "a non-finite model is InvalidModel (NonFinite)");
   }
+  // InvalidInput refuses the step before the verdict is used: not counted, nothing to compare.
   const bool rejected =
-      r.model_check == ampc::ModelCheck::Unstable || r.model_check == ampc::ModelCheck::OutsideBox;
+      r.status != ampc::MpcStatus::InvalidInput && (r.model_check == ampc::ModelCheck::Unstable ||
+                                                    r.model_check == ampc::ModelCheck::OutsideBox);
   require(adaptive.rejected_models() == rejected_before + (rejected ? 1 : 0),
           "rejected models are counted");
   if (rejected) {
@@ -159,9 +166,24 @@ void configure_and_step(FuzzInput& in, Controllers& controllers) {
   if (in.choice(8) == 0) std::swap(tuning.input_limits.u_min, tuning.input_limits.u_max);
   const ampc::Matrix<Nx, Nd> E = matrix<Nx, Nd>(in, 1.0);
 
-  const bool linear_ok = linear.configure(model, tuning) == ampc::MpcStatus::Success;
-  const bool offset_free_ok = offset_free.configure(model, E, tuning) == ampc::MpcStatus::Success;
-  const bool adaptive_ok = adaptive.configure(model, tuning) == ampc::MpcStatus::Success;
+  const ampc::MpcStatus linear_setup = linear.configure(model, tuning);
+  const ampc::MpcStatus offset_free_setup = offset_free.configure(model, E, tuning);
+  const ampc::MpcStatus adaptive_setup = adaptive.configure(model, tuning);
+  const auto& limits = tuning.input_limits;
+  const bool setup_outside =
+      ampc::fuzz::any_outside_domain(model.A, model.B, model.C, model.D, tuning.Q, tuning.R,
+                                     limits.u_min, limits.u_max, limits.du_min, limits.du_max);
+  if (setup_outside) {
+    require(linear_setup == ampc::MpcStatus::InvalidInput &&
+                adaptive_setup == ampc::MpcStatus::InvalidInput,
+            "configure outside the domain");
+  }
+  if (setup_outside || ampc::fuzz::outside_domain(E)) {
+    require(offset_free_setup == ampc::MpcStatus::InvalidInput, "configure outside the domain");
+  }
+  const bool linear_ok = linear_setup == ampc::MpcStatus::Success;
+  const bool offset_free_ok = offset_free_setup == ampc::MpcStatus::Success;
+  const bool adaptive_ok = adaptive_setup == ampc::MpcStatus::Success;
 
   const ampc::Vector<Nx> x = matrix<Nx, 1>(in, 5.0);
   const ampc::Vector<Nd> d = matrix<Nd, 1>(in, 1.0);
@@ -180,15 +202,15 @@ void configure_and_step(FuzzInput& in, Controllers& controllers) {
     case 1:  // unstable: A scaled by 1.01–3.5
       A_adapted *= 1.01 + std::abs(in.number(2.5));
       break;
-    case 2:  // a NaN/Inf/huge entry in A or B
+    case 2:  // a NaN/Inf/huge entry in A or B (in-domain inputs: huge within the domain)
       if (in.choice(2) == 0) {
-        A_adapted(in.choice(Nx * Nx)) = in.value(1e300);
+        A_adapted(in.choice(Nx * Nx)) = in.value(in.hostile() ? 1e300 : 1e150);
       } else {
-        B_adapted(in.choice(Nx * Nu)) = in.value(1e300);
+        B_adapted(in.choice(Nx * Nu)) = in.value(in.hostile() ? 1e300 : 1e150);
       }
       break;
-    case 3:  // overflowing prediction from a finite model
-      B_adapted *= 1e200;
+    case 3:  // overflowing prediction from a finite model (B Θ … overflows within the domain)
+      B_adapted *= in.hostile() ? 1e200 : 1e150;
       break;
     case 4:  // policy disabled
       policy.enabled = in.choice(2) == 0;
@@ -215,21 +237,29 @@ void configure_and_step(FuzzInput& in, Controllers& controllers) {
     }
   }
 
+  // Outside the domain with finite data (NaN is NonFiniteInput first); the adaptive step
+  // judges its arguments after the model's NonFinite check, whatever else is NaN.
+  const bool finite_arguments = x.allFinite() && y_ref.allFinite() && u_prev.allFinite();
+  const bool arguments_outside = ampc::fuzz::any_outside_domain(x, y_ref, u_prev);
   ampc::fuzz::AllocationScope allocations;
   const auto& r_linear = linear.step(x, y_ref, u_prev);
   require(allocations.count() == 0, "LinearMpc::step allocates nothing");
-  check_step("linear", r_linear, tuning, u_prev, linear_ok);
+  check_step("linear", r_linear, tuning, u_prev, linear_ok, finite_arguments && arguments_outside);
 
   allocations = ampc::fuzz::AllocationScope{};
   const auto& r_offset_free = offset_free.step(x, d, y_ref, u_prev);
   require(allocations.count() == 0, "OffsetFreeMpc::step allocates nothing");
-  check_step("offset-free", r_offset_free, tuning, u_prev, offset_free_ok);
+  check_step(
+      "offset-free", r_offset_free, tuning, u_prev, offset_free_ok,
+      finite_arguments && d.allFinite() && (arguments_outside || ampc::fuzz::outside_domain(d)));
 
   const long rejected_before = adaptive.rejected_models();
   allocations = ampc::fuzz::AllocationScope{};
   const auto& r_adaptive = adaptive.step(A_adapted, B_adapted, x, y_ref, u_prev);
   require(allocations.count() == 0, "AdaptiveMpc::step allocates nothing");
-  check_step("adaptive", r_adaptive, tuning, u_prev, adaptive_ok);
+  check_step("adaptive", r_adaptive, tuning, u_prev, adaptive_ok,
+             A_adapted.allFinite() && B_adapted.allFinite() &&
+                 (arguments_outside || ampc::fuzz::any_outside_domain(A_adapted, B_adapted)));
   check_guard(adaptive, r_adaptive, r_linear, model, A_adapted, B_adapted, adaptive_ok, linear_ok,
               rejected_before);
 }

@@ -8,11 +8,12 @@
 // unrelated previous problem: a stale working set), re-solved with a perturbed gradient via
 // resolve(), and compared with a cold solver.
 // Contract: the status is a named enum value; x, multipliers, objective and max_violation are
-// finite for every status; data with NaN gives NonFiniteInput; the failures without a point
-// (NotConfigured, NonFiniteInput, InvalidInput, NonConvex, NumericalIssue) return x = 0; Success
-// means bounds and rows hold to the solver's tolerance, small relative KKT residuals when H is
-// reasonably conditioned, the reported objective, and the same x as a cold solve (the optimum of a
-// strictly convex QP is unique); solve() and resolve() allocate nothing.
+// finite for every status; data with NaN gives NonFiniteInput; finite data outside the numeric
+// domain gives InvalidInput (fuzz_input.hpp keeps such data to the hostile 1 input in 8); the
+// failures without a point (NotConfigured, NonFiniteInput, InvalidInput, NonConvex, NumericalIssue)
+// return x = 0; Success means bounds and rows hold to the solver's tolerance, small relative KKT
+// residuals when H is reasonably conditioned, the reported objective, and the same x as a cold
+// solve (the optimum of a strictly convex QP is unique); solve() and resolve() allocate nothing.
 #include <ampc/qp/qp.hpp>
 
 #include <fuzz_input.hpp>
@@ -79,6 +80,22 @@ double condition(const ampc::Matrix<Nv, Nv>& H) {
   return eig.eigenvalues()(Nv - 1) / eig.eigenvalues()(0);
 }
 
+/// cond(H), computed on first use: an eigendecomposition that only results with Success need,
+/// and the largest cost of the target (the in-domain inputs mostly reach a solution).
+template <int Nv>
+class LazyCondition {
+ public:
+  explicit LazyCondition(const ampc::Matrix<Nv, Nv>& H) : H_(H) {}
+  double operator()() {
+    if (value_ < 0) value_ = condition<Nv>(H_);
+    return value_;
+  }
+
+ private:
+  ampc::Matrix<Nv, Nv> H_;
+  double value_ = -1.0;
+};
+
 /// λ_min of the symmetric part of @p H (−∞ when it cannot be computed).
 template <int Nv>
 double smallest_eigenvalue(const ampc::Matrix<Nv, Nv>& H) {
@@ -93,10 +110,12 @@ double inf_norm(const V& v) {
   return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
 }
 
-/// The contract of one result for the problem it was computed from.
+/// The contract of one result for the problem it was computed from; @p hessian_read: the call
+/// was a solve() (resolve() ignores p.H).
 template <int Nv, int Nc>
 void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>& r,
-                  const ampc::QpSettings<double>& settings, double cond) {
+                  const ampc::QpSettings<double>& settings, LazyCondition<Nv>& condition_of_H,
+                  bool hessian_read) {
   using ampc::QpStatus;
   if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr) {
     const Eigen::IOFormat row(Eigen::FullPrecision, 0, ", ", ";\n", "", "", "[", "]");
@@ -121,13 +140,22 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   // infinity (bounds are checked before g and A); a resolve() without a Hessian reads nothing
   // (NotConfigured, which was InvalidInput before the statuses were split).
   if (p.H.array().isNaN().any()) {
-    require(r.status == QpStatus::NonFiniteInput || r.status == QpStatus::NotConfigured,
-            "NaN H: non-finite input");
+    require(r.status == QpStatus::NonFiniteInput || r.status == QpStatus::NotConfigured ||
+                r.status == QpStatus::InvalidInput,
+            "NaN H: non-finite input (or data outside the domain)");
   }
   if (has_nan(p)) {
     require(r.status == QpStatus::NonFiniteInput || r.status == QpStatus::InvalidInput ||
                 r.status == QpStatus::NonConvex || r.status == QpStatus::NotConfigured,
             "NaN data is rejected");
+  }
+  // The numeric domain: a finite entry outside it is InvalidInput, whatever else the data hold
+  // (it is checked first; only resolve() without a Hessian answers NotConfigured before).
+  if ((hessian_read && ampc::fuzz::outside_domain(p.H)) ||
+      ampc::fuzz::any_outside_domain(p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
+    require(r.status == QpStatus::InvalidInput ||
+                (!hessian_read && r.status == QpStatus::NotConfigured),
+            "data outside the numeric domain is InvalidInput");
   }
   if (r.status == QpStatus::NotConfigured || r.status == QpStatus::NonFiniteInput ||
       r.status == QpStatus::InvalidInput || r.status == QpStatus::NonConvex ||
@@ -173,6 +201,7 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
 
   // KKT residuals relative to the size of their terms; only meaningful when H is not close to
   // the solver's own positive-definiteness limit.
+  const double cond = condition_of_H();
   if (cond > 1e8 || !std::isfinite(inf_norm(ax_abs)) || !std::isfinite(inf_norm(p.H * r.x))) {
     return;
   }
@@ -185,7 +214,15 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   const double bound = 1e-6 * std::max(1.0, cond * 1e-2);
   require(k.stationarity <= bound * gradient_scale, "KKT stationarity");
   require(k.dual <= bound * (1 + lambda), "KKT dual feasibility");
-  require(k.complementarity <= bound * (1 + lambda) * point_scale, "KKT complementarity");
+  // An active side holds to the solver's certificate 4·Nv·ε·‖a‖₁‖x‖∞ (see the primal clauses),
+  // so its multiplier times that is all complementarity can promise: with x₁ = 1.9e81 beside a
+  // row of 2e81 on x₃, x₄ ≈ 1e65, the row's value is only known to 1e147, against an |A||x| of
+  // 6e146 (regression_complementarity_certificate).
+  double widest_row = 1.0;
+  for (int i = 0; i < Nc; ++i) widest_row = std::max(widest_row, p.A.row(i).template lpNorm<1>());
+  const double certificate = 4 * Nv * eps * widest_row * x_scale;
+  require(k.complementarity <= (1 + lambda) * (bound * point_scale + certificate),
+          "KKT complementarity");
 }
 
 /// The solvers of one problem size: `warm` keeps its working set from problem to problem within
@@ -194,6 +231,9 @@ template <int Nv, int Nc>
 struct Solvers {
   ampc::ActiveSetSolver<Nv, Nc> warm;
   ampc::ActiveSetSolver<Nv, Nc> cold;
+  /// The Hessian `warm` holds: a solve() refused for data outside the numeric domain keeps the
+  /// one of an earlier problem of the input, which its resolve() then uses.
+  ampc::Matrix<Nv, Nv> warm_hessian = ampc::Matrix<Nv, Nv>::Identity();
 };
 
 /// One instance per size, replaced by fresh solvers at the start of every input: a finding
@@ -208,24 +248,27 @@ Solvers<Nv, Nc>& solvers() {
 /// gradient, compares both with a cold solver, and checks every result.
 template <int Nv, int Nc>
 void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
-  auto& [warm, cold] = solvers<Nv, Nc>();
+  auto& [warm, cold, warm_hessian] = solvers<Nv, Nc>();
   ampc::QpSettings<double> settings;
   if (in.choice(4) == 0) settings.max_iterations = 1 + static_cast<int>(in.choice(8));
   warm.set_settings(settings);
   cold.set_settings(ampc::QpSettings<double>{});
   if (in.choice(8) == 0) warm.reset();
-  const double cond = condition<Nv>(p.H);
+  LazyCondition<Nv> cond(p.H);
 
   ampc::fuzz::AllocationScope allocations;
   const ampc::QpResult<Nv, Nc> first = warm.solve(p);
   require(allocations.count() == 0, "solve allocates nothing");
-  check_result(p, first, settings, cond);
+  check_result(p, first, settings, cond, /*hessian_read=*/true);
+  if (!ampc::fuzz::any_outside_domain(p.H, p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
+    warm_hessian = p.H;  // stored, or forgotten with the whole Hessian
+  }
 
   cold.reset();
   const ampc::QpResult<Nv, Nc>& reference = cold.solve(p);
-  check_result(p, reference, ampc::QpSettings<double>{}, cond);
+  check_result(p, reference, ampc::QpSettings<double>{}, cond, /*hessian_read=*/true);
   if (first.status == ampc::QpStatus::Success && reference.status == ampc::QpStatus::Success &&
-      cond <= 1e6) {
+      cond() <= 1e6) {
     const double scale = 1 + inf_norm(reference.x);
     // Two points meeting the KKT conditions to stationarity residuals r₁, r₂ lie within about
     // (r₁ + r₂) / λ_min(H) of each other, and no solver certifies more: with gradient entries
@@ -235,13 +278,12 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
                               ampc::kkt_residuals(p, reference).stationarity) /
                              smallest_eigenvalue<Nv>(p.H);
     require(inf_norm(first.x - reference.x) <=
-                1e-5 * scale * std::max(1.0, cond * 1e-3) + 10 * certified,
+                1e-5 * scale * std::max(1.0, cond() * 1e-3) + 10 * certified,
             "warm and cold starts reach the same optimum");
   }
 
-  // resolve(): same H (p.H is ignored, so it is zeroed at times), perturbed gradient and
-  // occasionally a bound, warm from the first solve.
-  const ampc::Matrix<Nv, Nv> hessian = p.H;
+  // resolve(): the warm solver's H (p.H is ignored, so it is zeroed at times), perturbed
+  // gradient and occasionally a bound, warm from the first solve.
   for (int i = 0; i < Nv; ++i) p.g(i) += in.number(0.5);
   if (in.choice(4) == 0) p.lb(static_cast<int>(in.choice(Nv))) = in.value();
   if (in.choice(2) == 0) p.H.setZero();
@@ -251,8 +293,9 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
   if (!warm.has_hessian()) {
     require(second.status == ampc::QpStatus::NotConfigured, "resolve without a Hessian");
   }
-  p.H = hessian;  // the Hessian resolve() used (the first solve accepted it)
-  check_result(p, second, settings, cond);
+  p.H = warm_hessian;  // the Hessian resolve() used
+  LazyCondition<Nv> resolve_cond(p.H);
+  check_result(p, second, settings, resolve_cond, /*hessian_read=*/false);
 }
 
 constexpr int small_variables = 4;

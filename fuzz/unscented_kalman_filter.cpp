@@ -4,7 +4,8 @@
 // with arbitrary inputs and measurements. The models can overflow or return NaN for extreme
 // states, which the filter must report, not store.
 // Contract (fuzz/estimator_checks.hpp): named statuses; rejected calls change nothing;
-// accepted ones keep x̂ and P finite, P symmetric PSD; no allocation.
+// accepted ones keep x̂ and P finite, P symmetric PSD; no allocation; finite arguments
+// outside the numeric domain give InvalidInput (a step with such a y changes nothing).
 // Then (appended bytes) an EstimateProjection of the estimate, or of byte-built ẑ and P, onto
 // three byte-built rows G z ≤ h (NaN, ±∞, empty sets by construction, zero rows), written back
 // with set_state. Contract: configure refuses exactly the invalid sets; project gives a named
@@ -140,9 +141,15 @@ void check_projection(FuzzInput& in, Filter& filter) {
   } else if (z.allFinite()) {
     require(projected == z, "a failed projection returns the estimate");
   }
+  const State before = filter.state();
   const EstimationStatus written = filter.set_state(projected);
+  if (ampc::fuzz::outside_domain(projected)) {
+    require(written == EstimationStatus::InvalidInput && filter.state() == before,
+            "set_state refuses an estimate outside the domain and changes nothing");
+    return;
+  }
   require(written == EstimationStatus::Success && filter.state() == projected,
-          "set_state takes a finite estimate");
+          "set_state takes a finite estimate in the domain");
   State bad = projected;
   bad(in.choice(Nx)) = std::numeric_limits<double>::quiet_NaN();
   require(filter.set_state(bad) == EstimationStatus::NonFiniteInput && filter.state() == projected,
@@ -168,15 +175,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     parameters.beta = in.value(3.0);
     parameters.kappa = in.value(3.0);
   }
-  const EstimationStatus configured =
-      filter.configure(covariance<Nx>(in, 0.1), covariance<Ny>(in, 0.1), parameters);
+  const ampc::Matrix<Nx, Nx> Q = covariance<Nx>(in, 0.1);
+  const ampc::Matrix<Ny, Ny> R = covariance<Ny>(in, 0.1);
+  const EstimationStatus configured = filter.configure(Q, R, parameters);
   require(ampc::fuzz::is_named(to_string(configured)), "configure status named");
+  if (Q.allFinite() && R.allFinite() &&
+      ampc::fuzz::any_outside_domain(Q, R, parameters.alpha, parameters.beta, parameters.kappa)) {
+    require(configured == EstimationStatus::InvalidInput, "configure outside the domain");
+  }
   require(filter.is_configured() == (configured == EstimationStatus::Success),
           "configure failure leaves the filter unconfigured");
   State x0;
   for (int i = 0; i < Nx; ++i) x0(i) = in.value(3.0);
-  const EstimationStatus reset = filter.reset(x0, covariance<Nx>(in, 1.0));
+  const ampc::Matrix<Nx, Nx> P0 = covariance<Nx>(in, 1.0);
+  const EstimationStatus reset = filter.reset(x0, P0);
   require(ampc::fuzz::is_named(to_string(reset)), "reset status named");
+  if (x0.allFinite() && P0.allFinite() && ampc::fuzz::any_outside_domain(x0, P0)) {
+    require(reset == EstimationStatus::InvalidInput, "reset outside the domain");
+  }
 
   for (int k = 0; k < 12 && !in.empty(); ++k) {
     Input u;
@@ -185,7 +201,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int i = 0; i < Ny; ++i) y(i) = in.value(1.0);
     const unsigned op = in.choice(3);
     Filter on_failure = filter;
-    if (op == 2) (void)on_failure.predict(u);  // a failed step keeps a successful prediction
+    // A failed step keeps a successful prediction, unless y is outside the domain (rejected
+    // before the prediction).
+    const bool y_outside = ampc::fuzz::outside_domain(y);
+    if (op == 2 && !(filter.is_configured() && y_outside)) (void)on_failure.predict(u);
     const EstimationStatus status = ampc::fuzz::checked_call(filter, on_failure, [&](Filter& ukf) {
       if (op == 0) return ukf.predict(u);
       if (op == 1) return ukf.update(y, u);
@@ -193,6 +212,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     });
     if (!filter.is_configured()) {
       require(status == EstimationStatus::NotConfigured, "unconfigured filter refuses");
+    } else if ((op == 2 && y_outside) ||
+               (u.allFinite() && (op == 0 || y.allFinite()) &&
+                (ampc::fuzz::outside_domain(u) || (op != 0 && y_outside)))) {
+      require(status == EstimationStatus::InvalidInput, "a call outside the domain");
     }
     if (op == 1 && ampc::succeeded(status)) {
       // NIS may overflow to +Inf for an absurd measurement that the state still absorbs finitely
