@@ -127,6 +127,7 @@ class CondensedMpc {
     const MpcStatus built = rebuild(model.A, model.B);
     if (built != MpcStatus::Success) return built;
     if (solver_.set_hessian(problem_.H) != QpStatus::Success) return MpcStatus::InvalidWeights;
+    if (solver_.set_constraints(problem_.A) != QpStatus::Success) return MpcStatus::InvalidModel;
     solver_.reset();
     last_u_ = tuning_.input_limits.safe_input(InputVector::Zero());
     configured_ = true;
@@ -349,7 +350,11 @@ class CondensedMpc {
         }
       }
     }
-    const auto& qp = refactorize ? solver_.solve(problem_) : solver_.resolve(problem_);
+    // Without soft limits A is constant (set in configure) and the hot path passes only g and
+    // the bounds; with them the rows of Θ follow the model, and the solver compares A.
+    const auto& qp = refactorize ? solver_.solve(problem_)
+                     : Pc == 0   ? solver_.resolve(problem_.vectors())
+                                 : solver_.resolve(problem_);
     result_.qp_status = qp.status;
     result_.iterations = qp.iterations;
     if (qp.status != QpStatus::Success || !all_finite(qp.x)) {

@@ -24,8 +24,9 @@ namespace ampc {
 /// Idnani (1983) on the inverted Cholesky factor \f$J = L^{-T}\f$ of H, with QR/Givens updates of
 /// the working set (see docs/qp.md for the algorithm and why it was chosen).
 ///
-/// - **Setup** (@ref set_hessian): validate H, factorize it once and keep \f$L^{-T}\f$ and
-///   \f$H^{-1}\f$; @ref resolve reuses them (constant H: the hot path, no setup work in it).
+/// - **Setup** (@ref set_hessian, @ref set_constraints): validate H, factorize it once and keep
+///   \f$L^{-T}\f$ and \f$H^{-1}\f$; validate A and keep its rows and their norms; @ref resolve
+///   reuses them (constant H and A: the hot path takes only g and the bounds, no setup work).
 ///   @ref solve factorizes `problem.H` on every call (adaptive MPC: H(θ) changes each step) and
 ///   forms only what that call needs: the fast path runs on the Cholesky factor itself.
 /// - **Fast path**: \f$x_0 = -H^{-1}g\f$ and one feasibility check; when \f$x_0\f$ is feasible
@@ -48,14 +49,16 @@ class ActiveSetSolver {
   static_assert(Nc >= 0, "ActiveSetSolver: the number of rows cannot be negative");
 
  public:
-  static constexpr int num_variables = Nv;       ///< Nv
-  static constexpr int num_constraints = Nc;     ///< Nc, general rows (bounds not counted)
-  using scalar_type = Scalar;                    ///< floating-point type
-  using Problem = QpProblem<Nv, Nc, Scalar>;     ///< the QP this solver accepts
-  using Result = QpResult<Nv, Nc, Scalar>;       ///< what solve() and resolve() return
-  using Settings = QpSettings<Scalar>;           ///< iteration limit and tolerances
-  using VariableVector = Vector<Nv, Scalar>;     ///< a vector over the variables (Nv)
-  using HessianMatrix = Matrix<Nv, Nv, Scalar>;  ///< H (Nv×Nv)
+  static constexpr int num_variables = Nv;    ///< Nv
+  static constexpr int num_constraints = Nc;  ///< Nc, general rows (bounds not counted)
+  using scalar_type = Scalar;                 ///< floating-point type
+  using Problem = QpProblem<Nv, Nc, Scalar>;  ///< the QP this solver accepts
+  using Vectors = QpVectors<Nv, Nc, Scalar>;  ///< g and the bounds: what resolve() may take alone
+  using Result = QpResult<Nv, Nc, Scalar>;    ///< what solve() and resolve() return
+  using Settings = QpSettings<Scalar>;        ///< iteration limit and tolerances
+  using VariableVector = Vector<Nv, Scalar>;  ///< a vector over the variables (Nv)
+  using HessianMatrix = Matrix<Nv, Nv, Scalar>;     ///< H (Nv×Nv)
+  using ConstraintMatrix = Matrix<Nc, Nv, Scalar>;  ///< A (Nc×Nv)
 
   /// Default settings; no Hessian yet (resolve() returns NotConfigured until one is set).
   ActiveSetSolver() noexcept = default;
@@ -90,7 +93,8 @@ class ActiveSetSolver {
   [[nodiscard]] const Result& solve(const Problem& problem) noexcept {
     iterations_ = 0;
     // Refused before the factorization, so that nothing changes (resolve checks the same).
-    if (!in_numeric_domain(problem.H) || !in_domain(problem)) {
+    if (!in_numeric_domain(problem.H) || !in_domain(problem.vectors()) ||
+        (!constraints_equal(problem.A) && !in_numeric_domain(problem.A))) {
       return reject(QpStatus::InvalidInput);
     }
     const QpStatus setup = factorize(problem.H);
@@ -98,8 +102,24 @@ class ActiveSetSolver {
     return resolve(problem);
   }
 
-  /// The hot path: solves `problem` with the Hessian of the last successful @ref set_hessian /
-  /// @ref solve (`problem.H` is ignored), warm-started from the previous working set.
+  /// Sets the constraint matrix A (Nc×Nv) for later @ref resolve calls that take only g and the
+  /// bounds (@ref QpVectors), and forms what depends on A alone (its transposed rows and their
+  /// norms), as @ref set_hessian does for H: the hot path then carries only what changes. A
+  /// @ref solve or @ref resolve of a whole @ref QpProblem sets its A this way when it differs
+  /// from the one set. The warm-start working set is kept (re-added on the new rows).
+  /// @return Success; InvalidInput for a finite entry outside the @ref NumericDomain,
+  ///         NonFiniteInput for NaN/Inf (for both, nothing changes: the previous A stays)
+  [[nodiscard]] QpStatus set_constraints(const ConstraintMatrix& A) noexcept {
+    if (!in_numeric_domain(A)) return QpStatus::InvalidInput;
+    if (!all_finite(A)) return QpStatus::NonFiniteInput;
+    cache_rows(A);
+    return QpStatus::Success;
+  }
+
+  /// Solves `problem` with the Hessian of the last successful @ref set_hessian / @ref solve
+  /// (`problem.H` is ignored) and `problem.A`, which is set as by @ref set_constraints when it
+  /// differs from the one set (one comparison when it does not), warm-started from the previous
+  /// working set. The hot path with a constant A is the @ref QpVectors overload.
   /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings, a finite
   ///         entry of g, A or a bound outside the @ref NumericDomain (checked before the
   ///         rest; it changes nothing, the warm start stays) or lb = +∞ / ub = −∞;
@@ -111,35 +131,26 @@ class ActiveSetSolver {
     iterations_ = 0;
     if (!has_hessian_) return fail(QpStatus::NotConfigured);
     if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
-    if (!in_domain(problem)) return reject(QpStatus::InvalidInput);
-    const QpStatus input = check_bounds(problem);
-    if (input != QpStatus::Success && input != QpStatus::Infeasible) return fail(input);
-    unconstrained_minimizer(problem.g);
-    detail::multiply(problem.A, x0_, ax_);
-    if (!all_finite(x0_) || !all_finite(ax_)) {
-      // Off the hot path: tell NaN/Inf in g or A from an overflow of finite data.
-      const bool finite_data = all_finite(problem.g) && all_finite(problem.A);
-      return fail(finite_data ? QpStatus::NumericalIssue : QpStatus::NonFiniteInput);
+    if (!in_domain(problem.vectors())) return reject(QpStatus::InvalidInput);
+    if (!constraints_equal(problem.A)) {
+      const QpStatus rows = set_constraints(problem.A);
+      if (rows == QpStatus::InvalidInput) return reject(rows);
+      if (rows != QpStatus::Success) return fail(rows);
     }
-    if (input == QpStatus::Infeasible) {
-      x_ = x0_;
-      clear_working_set();
-      return finish(QpStatus::Infeasible, problem);
-    }
-    if (unconstrained_is_feasible(problem)) return finish_unconstrained(problem);
+    return solve_with_set_matrices(problem.vectors());
+  }
 
-    cache_rows(problem);
-    cache_bounds(problem);
-    QpStatus status = QpStatus::Infeasible;
-    if (working_set_size_ > 0) {
-      status = iterate(problem, /*warm=*/true);
-      if (status != QpStatus::Success && iterations_ < settings_.max_iterations) {
-        status = iterate(problem, /*warm=*/false);
-      }
-    } else {
-      status = iterate(problem, /*warm=*/false);
-    }
-    return finish(status, problem);
+  /// The hot path with H and A fixed (@ref set_hessian or @ref solve, and @ref set_constraints):
+  /// solves for the gradient and bounds of @p vectors alone, warm-started from the previous
+  /// working set.
+  /// @return NotConfigured when no Hessian or (Nc > 0) no constraint matrix is set; otherwise as
+  ///         the whole-problem @ref resolve
+  [[nodiscard]] const Result& resolve(const Vectors& vectors) noexcept {
+    iterations_ = 0;
+    if (!has_hessian_ || !rows_cached_) return fail(QpStatus::NotConfigured);
+    if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
+    if (!in_domain(vectors)) return reject(QpStatus::InvalidInput);
+    return solve_with_set_matrices(vectors);
   }
 
   /// Forgets the warm-start working set: the next solve starts cold.
@@ -177,17 +188,17 @@ class ActiveSetSolver {
     Scalar score = Scalar(0);
   };
 
-  [[nodiscard]] static Scalar lower(const Problem& p, int id) noexcept {
+  [[nodiscard]] static Scalar lower(const Vectors& p, int id) noexcept {
     return id < Nv ? p.lb(id) : p.lbA(id - Nv);
   }
-  [[nodiscard]] static Scalar upper(const Problem& p, int id) noexcept {
+  [[nodiscard]] static Scalar upper(const Vectors& p, int id) noexcept {
     return id < Nv ? p.ub(id) : p.ubA(id - Nv);
   }
-  [[nodiscard]] static bool is_equality(const Problem& p, int id) noexcept {
+  [[nodiscard]] static bool is_equality(const Vectors& p, int id) noexcept {
     return lower(p, id) >= upper(p, id);
   }
   /// Right-hand side b of the side (n^T x ≥ b).
-  [[nodiscard]] static Scalar side_bound(const Problem& p, int id, Scalar sign) noexcept {
+  [[nodiscard]] static Scalar side_bound(const Vectors& p, int id, Scalar sign) noexcept {
     return sign > Scalar(0) ? lower(p, id) : -upper(p, id);
   }
   [[nodiscard]] Scalar row_value(int id, const VariableVector& x) const noexcept {
@@ -222,7 +233,7 @@ class ActiveSetSolver {
   /// checked through x0 = −H⁻¹g and A x0 instead: IEEE arithmetic makes every entry of x0
   /// non-finite when one of g is (H⁻¹ has a positive diagonal, and 0·∞ is NaN), and a row of A x0
   /// non-finite when one of its coefficients is.
-  [[nodiscard]] QpStatus check_bounds(const Problem& p) const noexcept {
+  [[nodiscard]] QpStatus check_bounds(const Vectors& p) const noexcept {
     const Scalar tol = settings_.primal_tolerance;
     int not_a_number = 0;  // int flags: branch-free, and no bitwise-on-bool warnings
     int invalid = 0;
@@ -242,12 +253,53 @@ class ActiveSetSolver {
     return crossed ? QpStatus::Infeasible : QpStatus::Success;
   }
 
-  /// Whether the finite entries of g, A and the bounds lie in the numeric domain (NaN and ±∞
-  /// are judged by the other checks). Refusing before anything else keeps the Hessian and the
-  /// warm start of the previous call: an out-of-domain call changes nothing.
-  [[nodiscard]] static bool in_domain(const Problem& p) noexcept {
-    return in_numeric_domain(p.g) && in_numeric_domain(p.A) && in_numeric_domain(p.lb) &&
-           in_numeric_domain(p.ub) && in_numeric_domain(p.lbA) && in_numeric_domain(p.ubA);
+  /// Everything of a resolve after the checks of its arguments, on the H and A that are set.
+  [[nodiscard]] const Result& solve_with_set_matrices(const Vectors& p) noexcept {
+    const QpStatus input = check_bounds(p);
+    if (input != QpStatus::Success && input != QpStatus::Infeasible) return fail(input);
+    unconstrained_minimizer(p.g);
+    detail::multiply(A_, x0_, ax_);
+    if (!all_finite(x0_) || !all_finite(ax_)) {
+      // Off the hot path: tell NaN/Inf in g from an overflow of finite data (A is finite).
+      return fail(all_finite(p.g) ? QpStatus::NumericalIssue : QpStatus::NonFiniteInput);
+    }
+    if (input == QpStatus::Infeasible) {
+      x_ = x0_;
+      clear_working_set();
+      return finish(QpStatus::Infeasible, p);
+    }
+    if (unconstrained_is_feasible(p)) return finish_unconstrained(p);
+
+    cache_bounds(p);
+    QpStatus status = QpStatus::Infeasible;
+    if (working_set_size_ > 0) {
+      status = iterate(p, /*warm=*/true);
+      if (status != QpStatus::Success && iterations_ < settings_.max_iterations) {
+        status = iterate(p, /*warm=*/false);
+      }
+    } else {
+      status = iterate(p, /*warm=*/false);
+    }
+    return finish(status, p);
+  }
+
+  /// Whether @p A is the constraint matrix that is set. The sum of |A − A_| is NaN or ∞ for
+  /// any NaN or ∞ in A, so only an equal, finite A compares equal (one vectorized reduction).
+  [[nodiscard]] bool constraints_equal(const ConstraintMatrix& A) const noexcept {
+    if constexpr (Nc == 0) {
+      return true;
+    } else {
+      return rows_cached_ && (A - A_).cwiseAbs().sum() == Scalar(0);
+    }
+  }
+
+  /// Whether the finite entries of g and the bounds lie in the numeric domain (NaN and ±∞
+  /// are judged by the other checks; A is checked when it is set). Refusing before anything
+  /// else keeps the Hessian and the warm start of the previous call: an out-of-domain call
+  /// changes nothing.
+  [[nodiscard]] static bool in_domain(const Vectors& p) noexcept {
+    return in_numeric_domain(p.g) && in_numeric_domain(p.lb) && in_numeric_domain(p.ub) &&
+           in_numeric_domain(p.lbA) && in_numeric_domain(p.ubA);
   }
 
   /// Validates H and computes its Cholesky factor; \f$L^{-T}\f$ and \f$H^{-1}\f$ are marked as not
@@ -303,7 +355,7 @@ class ActiveSetSolver {
   }
 
   /// Whether x0 and A x0 satisfy every side to the primal tolerance (infinite sides pass).
-  [[nodiscard]] bool unconstrained_is_feasible(const Problem& p) const noexcept {
+  [[nodiscard]] bool unconstrained_is_feasible(const Vectors& p) const noexcept {
     const Scalar tol = settings_.primal_tolerance;
     const auto worst = [tol](const auto& v, const auto& lo, const auto& hi) {
       const auto below = lo.array() - tol * (Scalar(1) + lo.array().abs()) - v.array();
@@ -315,13 +367,11 @@ class ActiveSetSolver {
     return !(violation > Scalar(0));
   }
 
-  /// Keeps Aᵀ (contiguous rows) and the inverse row norms; a changed A invalidates the
-  /// factorization. (A is finite here, so a zero difference means an equal matrix.)
-  void cache_rows(const Problem& p) noexcept {
+  /// Keeps A, Aᵀ (contiguous rows) and the row norms; a new A invalidates the factorization.
+  void cache_rows(const ConstraintMatrix& A) noexcept {
     if constexpr (Nc > 0) {
-      if (rows_cached_ && (p.A - A_).cwiseAbs().maxCoeff() == Scalar(0)) return;
-      A_ = p.A;
-      At_ = p.A.transpose();
+      A_ = A;
+      At_ = A.transpose();
       for (int r = 0; r < Nc; ++r) {
         // ‖a‖ scaled by its largest entry: no overflow of the squares for huge rows, and no
         // stableNorm, whose blocked kernel reserves a 16–32 kB stack frame (a Cortex-M's whole
@@ -338,7 +388,7 @@ class ActiveSetSolver {
 
   /// The sides moved out by their tolerances, once per constrained solve: a side is violated
   /// when the value crosses them.
-  void cache_bounds(const Problem& p) noexcept {
+  void cache_bounds(const Vectors& p) noexcept {
     const Scalar tol = settings_.primal_tolerance;
     lb_tol_ = p.lb.array() - tol * (Scalar(1) + p.lb.array().abs());
     ub_tol_ = p.ub.array() + tol * (Scalar(1) + p.ub.array().abs());
@@ -362,7 +412,7 @@ class ActiveSetSolver {
 
   /// Re-validates the previous working set for this problem (sides that became infinite leave)
   /// and makes sure the factorization matches it, re-adding the members when H or A changed.
-  void prepare_warm_start(const Problem& p) noexcept {
+  void prepare_warm_start(const Vectors& p) noexcept {
     int kept = 0;
     for (int j = 0; j < working_set_size_; ++j) {
       Member m = members_[j];
@@ -392,7 +442,7 @@ class ActiveSetSolver {
   /// \f$y_{:k} = R^{-T} b,\ y_{k:} = -J_{:,k:}^T g,\ x = J y,\ u = R^{-1}(y_{:k} + J_{:,:k}^T
   /// g)\f$, dropping members whose multipliers are negative until the set is dual feasible (each
   /// drop counts as an iteration). Sets x_ and u_.
-  [[nodiscard]] QpStatus solve_on_working_set(const Problem& p) noexcept {
+  [[nodiscard]] QpStatus solve_on_working_set(const Vectors& p) noexcept {
     QpStatus status = QpStatus::Success;
     factor_.project(p.g, w_);
     for (;;) {
@@ -441,8 +491,8 @@ class ActiveSetSolver {
   /// of the working set are never candidates: they hold by construction, and re-adding one that
   /// drifted by round-off would look like a dependent, infeasible side; when the best side is
   /// such a member (rare), a scalar scan that skips members decides.
-  [[nodiscard]] Candidate most_violated(const Problem& p) noexcept {
-    detail::multiply(p.A, x_, ax_);
+  [[nodiscard]] Candidate most_violated() noexcept {
+    detail::multiply(A_, x_, ax_);
     Candidate best;
     const auto consider = [&](Scalar score, int id, Scalar sign) {
       if (score > best.score) best = {id, sign, score};
@@ -495,8 +545,8 @@ class ActiveSetSolver {
     Scalar max_violation = Scalar(0);
     bool holds = true;
   };
-  [[nodiscard]] SideCheck check_sides(const Problem& p) noexcept {
-    detail::multiply(p.A, x_, ax_);
+  [[nodiscard]] SideCheck check_sides(const Vectors& p) noexcept {
+    detail::multiply(A_, x_, ax_);
     const Scalar roundoff = Scalar(4 * Nv) * std::numeric_limits<Scalar>::epsilon() *
                             x_.template lpNorm<Eigen::Infinity>();
     SideCheck check;
@@ -526,7 +576,7 @@ class ActiveSetSolver {
   /// directions of the violated side until it holds (then it joins the working set) or a member's
   /// multiplier reaches zero (that member leaves, and the step continues). A side that is
   /// dependent on the working set and cannot release any member proves infeasibility.
-  [[nodiscard]] QpStatus add_constraint(const Problem& p, const Candidate& c) noexcept {
+  [[nodiscard]] QpStatus add_constraint(const Vectors& p, const Candidate& c) noexcept {
     const Scalar norm = normal_norm(c.id);
     const Scalar b = side_bound(p, c.id, c.sign);
     const Scalar dep = settings_.dependency_tolerance;
@@ -585,7 +635,7 @@ class ActiveSetSolver {
   /// The dual method from a warm (previous working set) or cold (x0, empty set) start. When the
   /// working set has changed it re-solves on it (fresh x and multipliers from the factors
   /// instead of the accumulated steps) and only stops when that point is feasible.
-  [[nodiscard]] QpStatus iterate(const Problem& p, bool warm) noexcept {
+  [[nodiscard]] QpStatus iterate(const Vectors& p, bool warm) noexcept {
     bool resolve_needed = warm;
     if (warm) {
       prepare_warm_start(p);
@@ -603,7 +653,7 @@ class ActiveSetSolver {
         resolve_needed = false;
         changed = false;
       }
-      const Candidate c = most_violated(p);
+      const Candidate c = most_violated();
       if (c.id < 0) {
         if (!changed) return QpStatus::Success;
         resolve_needed = true;
@@ -616,7 +666,7 @@ class ActiveSetSolver {
     }
   }
 
-  [[nodiscard]] const Result& finish_unconstrained(const Problem& p) noexcept {
+  [[nodiscard]] const Result& finish_unconstrained(const Vectors& p) noexcept {
     clear_working_set();
     result_.status = QpStatus::Success;
     result_.x = x0_;
@@ -633,7 +683,7 @@ class ActiveSetSolver {
 
   /// Fills the result from x_, the working set and its multipliers. Keeps the working set for the
   /// next warm start only after success.
-  [[nodiscard]] const Result& finish(QpStatus status, const Problem& p) noexcept {
+  [[nodiscard]] const Result& finish(QpStatus status, const Vectors& p) noexcept {
     // A numerical failure of the iteration (a non-finite step) leaves no meaningful point.
     if (status == QpStatus::NumericalIssue) return fail(status);
     // Members are never re-tested by most_violated, and badly scaled data can hide a non-member
@@ -731,7 +781,7 @@ class ActiveSetSolver {
   bool inverse_factor_formed_ = false;   // J0_ holds L^{-T} of the current H
   bool hessian_inverse_formed_ = false;  // Hinv_ holds H^{-1} of the current H
   bool factor_valid_ = false;
-  bool rows_cached_ = false;
+  bool rows_cached_ = Nc == 0;  // a matrix of no rows is always set
 };
 
 }  // namespace ampc
