@@ -114,9 +114,10 @@ TEST_CASE_TEMPLATE("LinearMpc, OffsetFreeMpc, AdaptiveMpc: step is allocation-fr
   CHECK(adaptive->result().model_check == ampc::ModelCheck::Unstable);
   ampc::Matrix<4, 4, Scalar> nan_model = sys.A;
   nan_model(2, 0) = std::numeric_limits<Scalar>::quiet_NaN();
-  // ΘᵀQΘ overflows (B ≈ 1e-6·max, in double and float).
+  // B's largest entry at the numeric domain's edge: H = ΘᵀQΘ leaves the domain (in double and
+  // float), so the rebuilt prediction is refused.
   const ampc::Matrix<4, 2, Scalar> overflowing =
-      (Scalar(1e-6) * std::numeric_limits<Scalar>::max()) * sys.B;
+      ampc::NumericDomain<Scalar>::max_magnitude / sys.B.cwiseAbs().maxCoeff() * sys.B;
   const ampc::Vector<4, Scalar> x0 = ampc::Vector<4, Scalar>::Constant(Scalar(0.01));
   const auto y0 = ampc::constant_reference<P>(ampc::Vector<2, Scalar>(Scalar(0.3), Scalar(0)));
   const ampc::Vector<2, Scalar> u0 = ampc::Vector<2, Scalar>::Zero();

@@ -316,7 +316,10 @@ class CondensedMpc {
         }
       }
     }
-    return all_finite(problem_.H) ? MpcStatus::Success : MpcStatus::InvalidModel;
+    // A prediction that overflows, or whose H leaves the numeric domain the QP is solved in,
+    // cannot be used (the QP would refuse it).
+    return all_finite(problem_.H) && in_numeric_domain(problem_.H) ? MpcStatus::Success
+                                                                   : MpcStatus::InvalidModel;
   }
 
   [[nodiscard]] const Result& checked_step(const StateVector& x, const DisturbanceVector& d,
