@@ -126,6 +126,14 @@ TEST_CASE("SigmaPoints: covariances that are not positive definite") {
     CHECK(sigma.generate(mean, nan_cov) == EstimationStatus::CovarianceNotPositiveDefinite);
     CHECK(sigma.points() == before);
   }
+  SUBCASE("indefinite with a denormal diagonal: rejected, no endless jitter loop") {
+    // Found by the issue 23 campaign (regression_jitter_underflow_hang): a filter covariance
+    // that shrank to denormals; the jitter N·ε·max m_ii underflowed to 0 and ×10 stayed 0.
+    const double d = 4.9e-324;
+    ampc::Matrix<3, 3> tiny;
+    tiny << d, 2 * d, 0, 2 * d, d, 0, 0, 0, d;
+    CHECK(sigma.generate(mean, tiny) == EstimationStatus::CovarianceNotPositiveDefinite);
+  }
 }
 
 TEST_CASE("unscented_transform: failures are reported and the result stays finite") {

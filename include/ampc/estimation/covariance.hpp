@@ -107,7 +107,8 @@ template <int N, typename Scalar>
 /// 3. if the plain factorization fails (round-off made m slightly indefinite), a jitter
 ///    \f$\delta I\f$ is added with \f$\delta = N\varepsilon\max_i m_{ii}\f$, multiplied by 10
 ///    per retry while \f$\delta \le \sqrt{\varepsilon}\max_i m_{ii}\f$ (about 1.5e-8 relative
-///    in double, 3.5e-4 in float), and the status says `EstimationStatus::Regularized`.
+///    in double, 3.5e-4 in float; no retry when δ underflows to 0), and the status says
+///    `EstimationStatus::Regularized`.
 /// When every retry fails, @p factor is left unchanged and the status is
 /// `EstimationStatus::CovarianceNotPositiveDefinite`.
 template <int N, typename Scalar>
@@ -133,7 +134,10 @@ template <int N, typename Scalar>
   }
   constexpr Scalar eps = std::numeric_limits<Scalar>::epsilon();
   const Scalar max_jitter = std::sqrt(eps) * largest;
-  for (Scalar jitter = Scalar(N) * eps * largest; jitter <= max_jitter; jitter *= Scalar(10)) {
+  // jitter > 0: for a denormal largest diagonal N·ε·largest underflows to 0, which ×10 never
+  // leaves, and sqrt(ε)·largest is 0 too (an endless loop that fuzzing found).
+  for (Scalar jitter = Scalar(N) * eps * largest; jitter > Scalar(0) && jitter <= max_jitter;
+       jitter *= Scalar(10)) {
     if (llt.compute(work + jitter * Matrix<N, N, Scalar>::Identity())) {
       factor = llt.matrixL();
       return EstimationStatus::Regularized;
