@@ -149,13 +149,26 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
                 r.status == QpStatus::NonConvex || r.status == QpStatus::NotConfigured,
             "NaN data is rejected");
   }
-  // The numeric domain: a finite entry outside it is InvalidInput, whatever else the data hold
-  // (it is checked first; only resolve() without a Hessian answers NotConfigured before).
-  if ((hessian_read && ampc::fuzz::outside_domain(p.H)) ||
-      ampc::fuzz::any_outside_domain(p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
-    require(r.status == QpStatus::InvalidInput ||
+  // The numeric domain. A finite H outside it is InvalidInput before anything else; g and
+  // the bounds next (only a missing Hessian, or one that solve() rejected, answers before);
+  // A where its rows are used: the paths that never use them (the unconstrained fast path,
+  // crossed bounds, an overflow of A x0) may answer without looking.
+  const bool hessian_rejected =
+      hessian_read && (r.status == QpStatus::NonConvex ||
+                       (r.status == QpStatus::NonFiniteInput && !p.H.allFinite()));
+  if (hessian_read && ampc::fuzz::outside_domain(p.H)) {
+    require(r.status == QpStatus::InvalidInput, "H outside the numeric domain is InvalidInput");
+  } else if (ampc::fuzz::any_outside_domain(p.g, p.lb, p.ub, p.lbA, p.ubA)) {
+    require(r.status == QpStatus::InvalidInput || hessian_rejected ||
                 (!hessian_read && r.status == QpStatus::NotConfigured),
-            "data outside the numeric domain is InvalidInput");
+            "g or a bound outside the numeric domain is InvalidInput");
+  } else if (ampc::fuzz::outside_domain(p.A)) {
+    const bool rows_unused = r.active_constraints == 0 && r.iterations == 0 &&
+                             (r.status == QpStatus::Success || r.status == QpStatus::Infeasible);
+    require(r.status == QpStatus::InvalidInput || rows_unused || hessian_rejected ||
+                r.status == QpStatus::NumericalIssue || r.status == QpStatus::NonFiniteInput ||
+                (!hessian_read && r.status == QpStatus::NotConfigured),
+            "A outside the numeric domain is InvalidInput once its rows are used");
   }
   if (r.status == QpStatus::NotConfigured || r.status == QpStatus::NonFiniteInput ||
       r.status == QpStatus::InvalidInput || r.status == QpStatus::NonConvex ||
@@ -231,7 +244,7 @@ template <int Nv, int Nc>
 struct Solvers {
   ampc::ActiveSetSolver<Nv, Nc> warm;
   ampc::ActiveSetSolver<Nv, Nc> cold;
-  /// The Hessian `warm` holds: a solve() refused for data outside the numeric domain keeps the
+  /// The Hessian `warm` holds: a solve() refused for an H outside the numeric domain keeps the
   /// one of an earlier problem of the input, which its resolve() then uses.
   ampc::Matrix<Nv, Nv> warm_hessian = ampc::Matrix<Nv, Nv>::Identity();
 };
@@ -260,9 +273,7 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
   const ampc::QpResult<Nv, Nc> first = warm.solve(p);
   require(allocations.count() == 0, "solve allocates nothing");
   check_result(p, first, settings, cond, /*hessian_read=*/true);
-  if (!ampc::fuzz::any_outside_domain(p.H, p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
-    warm_hessian = p.H;  // stored, or forgotten with the whole Hessian
-  }
+  if (!ampc::fuzz::outside_domain(p.H)) warm_hessian = p.H;  // factorized (or forgotten)
 
   cold.reset();
   const ampc::QpResult<Nv, Nc>& reference = cold.solve(p);

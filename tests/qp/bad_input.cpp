@@ -389,7 +389,9 @@ TEST_CASE("bad input: a row norm that overflows never gives Success with a viola
 }
 
 // The numeric domain (docs/robustness.md): just inside it the contract holds, just outside it
-// every entry point refuses with InvalidInput and changes nothing (Hessian, warm start).
+// every entry point refuses with InvalidInput and changes nothing (Hessian, warm start). A is
+// checked where its rows are used, here a constrained problem (the unconstrained fast path is
+// exact for any finite A and does not look).
 TEST_CASE_TEMPLATE("numeric domain: the edges of H, g, A and the bounds", Scalar, double, float) {
   using Domain = ampc::NumericDomain<Scalar>;
   const Scalar big = Domain::max_magnitude, tiny = Domain::min_magnitude;
@@ -462,9 +464,11 @@ TEST_CASE_TEMPLATE("numeric domain: the edges of H, g, A and the bounds", Scalar
   CHECK(warm.set_hessian(H) == ampc::QpStatus::InvalidInput);
   CHECK(warm.has_hessian());
   CHECK(warm.working_set_size() == working_set);
-  // Nothing changed: the next in-domain call is the same solve, warm.
+  // Nothing changed but the factorization of the same H (solve() refactorizes before it looks
+  // at g, A and the bounds): the next in-domain call is the same solve, warm.
   const auto& again = warm.resolve(p);
   REQUIRE(again.status == ampc::QpStatus::Success);
-  CHECK(again.x == reference.x);
+  CHECK((again.x - reference.x).cwiseAbs().maxCoeff() <=
+        100 * std::numeric_limits<Scalar>::epsilon());
   CHECK(again.iterations == 0);
 }

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <bit>
+#include <cstdint>
 #include <limits>
 #include <type_traits>
 
@@ -28,13 +30,16 @@ namespace ampc {
 /// ill-conditioned H) is still possible inside the domain and stays reported by the modules'
 /// own `NumericalIssue` / `InvalidModel` checks.
 ///
-/// Exact zeros are in the domain. Subnormal numbers are outside it (below m); on a target that
-/// flushes them (FTZ/DAZ) they compare as zero and pass as zeros. NaN and ±∞ are not the
+/// Exact zeros are in the domain. Subnormal numbers are outside it (below m), also on a target
+/// that flushes them (FTZ/DAZ: the test reads bit patterns, not values). NaN and ±∞ are not the
 /// domain's business: each module rejects them first (`NonFiniteInput`) or, for bounds and
 /// limits, reads ±∞ as "no bound", so @ref contains lets them through.
 /// @tparam Scalar float or double
 template <typename Scalar>
 struct NumericDomain {
+  static_assert(std::numeric_limits<Scalar>::is_iec559 &&
+                    (sizeof(Scalar) == 4 || sizeof(Scalar) == 8),
+                "NumericDomain: IEEE float or double");
   /// h: bits of headroom above the overflow and below the underflow threshold kept for the
   /// square of a domain value, i.e. sums of up to 2^h products of two entries stay finite.
   static constexpr int headroom_bits = 16;
@@ -58,34 +63,49 @@ struct NumericDomain {
   /// m, the smallest nonzero magnitude in the domain (m² = 2^h · min()).
   static constexpr Scalar min_magnitude = power_of_two(min_exponent);
 
-  /// True when every finite nonzero coefficient of @p m has a magnitude in [m, M]; NaN, ±∞ and
-  /// zeros pass (see the class). Two vectorized reductions, no branch per entry, and no
-  /// operation that raises a floating-point exception for finite data (0/0 would, for every
-  /// zero, under trapping FE_INVALID):
-  /// - |x| + (|x| − |x|) is |x| when finite and NaN otherwise; Eigen's NaN-skipping max
-  ///   (`PropagateNumbers`) of it exceeds M exactly when a finite entry does;
-  /// - min(|x|, m − |x|) is positive exactly when 0 < |x| < m (0 for a zero, ≤ 0 from m on,
-  ///   NaN for NaN); a denormal |x| scores itself, so nothing underflows to a false pass.
-  /// An all-NaN reduction (nothing to check) compares false, so it passes.
+  /// Unsigned integer of the Scalar's width, for the bit-pattern test of @ref outside.
+  using Bits = std::conditional_t<sizeof(Scalar) == 8, std::uint64_t, std::uint32_t>;
+
+  /// Nonzero exactly when @p x is finite, nonzero and outside [m, M] (NaN, ±∞, ±0 give 0).
+  /// The bit patterns of non-negative IEEE numbers are ordered like their values, so on
+  /// b = |x|'s bits the two intervals 0 < b < m and M < b < ∞ are two unsigned range tests
+  /// (b − lo < hi − lo): integer operations that vectorize, with no branch, no floating-point
+  /// exception and no dependence on the FTZ/DAZ modes (a denormal is outside either way).
+  /// OR-able over many entries, so the modules fold it into loops they already run.
+  [[nodiscard]] static constexpr Bits outside(Scalar x) noexcept {
+    const Bits b = std::bit_cast<Bits>(x) & magnitude_mask;
+    return Bits(b - 1 < min_bits - 1) | Bits(b - max_bits - 1 < infinity_bits - max_bits - 1);
+  }
+
+  /// True when every coefficient of @p m passes @ref outside: each finite nonzero one has a
+  /// magnitude in [m, M]; NaN, ±∞ and zeros pass (see the class). One vectorized OR reduction.
   template <typename Derived>
   [[nodiscard]] static bool contains(const Eigen::DenseBase<Derived>& m) noexcept {
     static_assert(std::is_same_v<typename Derived::Scalar, Scalar>,
                   "NumericDomain: the matrix must hold the domain's Scalar");
-    if (m.size() == 0) return true;
-    const auto magnitude = m.derived().array().abs();
-    const Scalar largest =
-        (magnitude + (magnitude - magnitude)).template maxCoeff<Eigen::PropagateNumbers>();
-    const Scalar below_smallest =
-        magnitude.min(min_magnitude - magnitude).template maxCoeff<Eigen::PropagateNumbers>();
-    return !(largest > max_magnitude) && !(below_smallest > Scalar(0));
+    const Derived& d = m.derived();
+    Bits any = 0;
+    if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<Derived>, Derived>) {
+      // One flat loop over the storage: the compilers vectorize it, not the unrolled
+      // coefficient accessors of a fixed-size matrix (10× slower for 20×20).
+      const Scalar* data = d.data();
+      for (Eigen::Index i = 0; i < d.size(); ++i) any |= outside(data[i]);
+    } else {
+      for (Eigen::Index j = 0; j < d.cols(); ++j) {
+        for (Eigen::Index i = 0; i < d.rows(); ++i) any |= outside(d.coeff(i, j));
+      }
+    }
+    return any == 0;
   }
 
   /// The scalar form of @ref contains.
-  [[nodiscard]] static constexpr bool contains(Scalar x) noexcept {
-    const Scalar magnitude = x < Scalar(0) ? -x : x;
-    return !(magnitude > max_magnitude && magnitude < limits::infinity()) &&
-           !(magnitude < min_magnitude && magnitude > Scalar(0));
-  }
+  [[nodiscard]] static constexpr bool contains(Scalar x) noexcept { return outside(x) == 0; }
+
+ private:
+  static constexpr Bits magnitude_mask = ~Bits(0) >> 1;
+  static constexpr Bits min_bits = std::bit_cast<Bits>(min_magnitude);
+  static constexpr Bits max_bits = std::bit_cast<Bits>(max_magnitude);
+  static constexpr Bits infinity_bits = std::bit_cast<Bits>(limits::infinity());
 };
 
 /// True when every finite nonzero coefficient of @p m lies in the numeric domain of its scalar

@@ -86,13 +86,13 @@ class ActiveSetSolver {
   /// factor always, \f$L^{-T}\f$ only when a constraint is active, \f$H^{-1}\f$ never (a
   /// following resolve() reuses the factor; call set_hessian() for a constant H).
   /// @return the result (also kept, see @ref result); `status` as documented on @ref QpResult,
-  ///         and the statuses of @ref set_hessian for a rejected H
+  ///         and the statuses of @ref set_hessian for a rejected H (an H outside the
+  ///         @ref NumericDomain changes nothing; the rest of the data is checked as by
+  ///         @ref resolve, after the new H was factorized)
   [[nodiscard]] const Result& solve(const Problem& problem) noexcept {
     iterations_ = 0;
-    // Refused before the factorization, so that nothing changes (resolve checks the same).
-    if (!in_numeric_domain(problem.H) || !in_domain(problem)) {
-      return reject(QpStatus::InvalidInput);
-    }
+    // H is refused before the factorization, so that nothing changes; resolve checks the rest.
+    if (!in_numeric_domain(problem.H)) return reject(QpStatus::InvalidInput);
     const QpStatus setup = factorize(problem.H);
     if (setup != QpStatus::Success) return fail(setup);
     return resolve(problem);
@@ -101,8 +101,10 @@ class ActiveSetSolver {
   /// The hot path: solves `problem` with the Hessian of the last successful @ref set_hessian /
   /// @ref solve (`problem.H` is ignored), warm-started from the previous working set.
   /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings, a finite
-  ///         entry of g, A or a bound outside the @ref NumericDomain (checked before the
-  ///         rest; it changes nothing, the warm start stays) or lb = +∞ / ub = −∞;
+  ///         entry of g or a bound outside the @ref NumericDomain (checked before the rest; it
+  ///         changes nothing, the warm start stays), a changed A outside it once the rows are
+  ///         needed (the unconstrained fast path, exact for any finite A, does not check A) or
+  ///         lb = +∞ / ub = −∞;
   ///         NonFiniteInput when g, A or a bound holds NaN/Inf; NumericalIssue when finite data
   ///         overflow (−H⁻¹g, A x₀, the iteration) or the final point cannot be certified on every
   ///         finite side (a row value of ∞ − ∞); Infeasible for crossed bounds or an empty feasible
@@ -111,8 +113,10 @@ class ActiveSetSolver {
     iterations_ = 0;
     if (!has_hessian_) return fail(QpStatus::NotConfigured);
     if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
-    if (!in_domain(problem)) return reject(QpStatus::InvalidInput);
-    const QpStatus input = check_bounds(problem);
+    bool outside_domain = false;
+    const QpStatus input = check_bounds(problem, outside_domain);
+    // Data outside the numeric domain change nothing: the warm start stays for the next call.
+    if (outside_domain) return reject(QpStatus::InvalidInput);
     if (input != QpStatus::Success && input != QpStatus::Infeasible) return fail(input);
     unconstrained_minimizer(problem.g);
     detail::multiply(problem.A, x0_, ax_);
@@ -128,7 +132,7 @@ class ActiveSetSolver {
     }
     if (unconstrained_is_feasible(problem)) return finish_unconstrained(problem);
 
-    cache_rows(problem);
+    if (!cache_rows(problem)) return reject(QpStatus::InvalidInput);
     cache_bounds(problem);
     QpStatus status = QpStatus::Infeasible;
     if (working_set_size_ > 0) {
@@ -217,37 +221,35 @@ class ActiveSetSolver {
   }
 
   /// Checks the bounds: NonFiniteInput for NaN, InvalidInput for wrong-sign infinities,
-  /// Infeasible for crossed
-  /// bounds. A branch-free loop the compiler can vectorize (it runs on every call). g and A are
-  /// checked through x0 = −H⁻¹g and A x0 instead: IEEE arithmetic makes every entry of x0
+  /// Infeasible for crossed bounds; @p outside_domain when a finite entry of the bounds or of g
+  /// is outside the numeric domain. A branch-free loop the compiler can vectorize (it runs on
+  /// every call, and the domain test rides along at no extra pass). g and A are checked for
+  /// NaN/Inf through x0 = −H⁻¹g and A x0 instead: IEEE arithmetic makes every entry of x0
   /// non-finite when one of g is (H⁻¹ has a positive diagonal, and 0·∞ is NaN), and a row of A x0
-  /// non-finite when one of its coefficients is.
-  [[nodiscard]] QpStatus check_bounds(const Problem& p) const noexcept {
+  /// non-finite when one of its coefficients is. A's domain is checked where its rows are used
+  /// (@ref cache_rows).
+  [[nodiscard]] QpStatus check_bounds(const Problem& p, bool& outside_domain) const noexcept {
+    using Domain = NumericDomain<Scalar>;
     const Scalar tol = settings_.primal_tolerance;
     int not_a_number = 0;  // int flags: branch-free, and no bitwise-on-bool warnings
     int invalid = 0;
     int crossed = 0;
+    typename Domain::Bits outside = 0;
     const auto check = [&](const auto& lo, const auto& hi) {
       for (int i = 0; i < lo.size(); ++i) {
         not_a_number |= int(lo(i) != lo(i)) | int(hi(i) != hi(i));
         // `<` and `>` are false for NaN, so this also flags NaN bounds.
         invalid |= int(!(lo(i) < infinity<Scalar>)) | int(!(hi(i) > -infinity<Scalar>));
         crossed |= int(lo(i) - hi(i) > tol * (Scalar(1) + std::abs(hi(i))));
+        outside |= Domain::outside(lo(i)) | Domain::outside(hi(i));
       }
     };
     check(p.lb, p.ub);
     check(p.lbA, p.ubA);
+    outside_domain = outside != 0 || !in_numeric_domain(p.g);
     if (not_a_number) return QpStatus::NonFiniteInput;
     if (invalid) return QpStatus::InvalidInput;
     return crossed ? QpStatus::Infeasible : QpStatus::Success;
-  }
-
-  /// Whether the finite entries of g, A and the bounds lie in the numeric domain (NaN and ±∞
-  /// are judged by the other checks). Refusing before anything else keeps the Hessian and the
-  /// warm start of the previous call: an out-of-domain call changes nothing.
-  [[nodiscard]] static bool in_domain(const Problem& p) noexcept {
-    return in_numeric_domain(p.g) && in_numeric_domain(p.A) && in_numeric_domain(p.lb) &&
-           in_numeric_domain(p.ub) && in_numeric_domain(p.lbA) && in_numeric_domain(p.ubA);
   }
 
   /// Validates H and computes its Cholesky factor; \f$L^{-T}\f$ and \f$H^{-1}\f$ are marked as not
@@ -316,10 +318,14 @@ class ActiveSetSolver {
   }
 
   /// Keeps Aᵀ (contiguous rows) and the inverse row norms; a changed A invalidates the
-  /// factorization. (A is finite here, so a zero difference means an equal matrix.)
-  void cache_rows(const Problem& p) noexcept {
+  /// factorization. (A is finite here, so a zero difference means an equal matrix.) A changed A
+  /// must lie in the numeric domain, else false and nothing changes: the rows' domain costs one
+  /// pass per change of A, none for the constant A of an MPC. The unconstrained fast path does
+  /// not get here: it only compares A x0 with the sides, exact for any finite A.
+  [[nodiscard]] bool cache_rows(const Problem& p) noexcept {
     if constexpr (Nc > 0) {
-      if (rows_cached_ && (p.A - A_).cwiseAbs().maxCoeff() == Scalar(0)) return;
+      if (rows_cached_ && (p.A - A_).cwiseAbs().maxCoeff() == Scalar(0)) return true;
+      if (!in_numeric_domain(p.A)) return false;
       A_ = p.A;
       At_ = p.A.transpose();
       for (int r = 0; r < Nc; ++r) {
@@ -334,6 +340,7 @@ class ActiveSetSolver {
     }
     rows_cached_ = true;
     factor_valid_ = false;
+    return true;
   }
 
   /// The sides moved out by their tolerances, once per constrained solve: a side is violated
