@@ -149,26 +149,20 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
                 r.status == QpStatus::NonConvex || r.status == QpStatus::NotConfigured,
             "NaN data is rejected");
   }
-  // The numeric domain. A finite H outside it is InvalidInput before anything else; g and
-  // the bounds next (only a missing Hessian, or one that solve() rejected, answers before);
-  // A where its rows are used: the paths that never use them (the unconstrained fast path,
-  // crossed bounds, an overflow of A x0) may answer without looking.
-  const bool hessian_rejected =
-      hessian_read && (r.status == QpStatus::NonConvex ||
-                       (r.status == QpStatus::NonFiniteInput && !p.H.allFinite()));
+  // The numeric domain. A finite H outside it is InvalidInput before anything else; g, A and
+  // the bounds once the dual iteration needs them: the paths that answer before (the
+  // unconstrained fast path, crossed bounds, an overflow of x0, A x0 or the objective, a
+  // rejected or missing Hessian) may answer without looking.
   if (hessian_read && ampc::fuzz::outside_domain(p.H)) {
     require(r.status == QpStatus::InvalidInput, "H outside the numeric domain is InvalidInput");
-  } else if (ampc::fuzz::any_outside_domain(p.g, p.lb, p.ub, p.lbA, p.ubA)) {
-    require(r.status == QpStatus::InvalidInput || hessian_rejected ||
-                (!hessian_read && r.status == QpStatus::NotConfigured),
-            "g or a bound outside the numeric domain is InvalidInput");
-  } else if (ampc::fuzz::outside_domain(p.A)) {
-    const bool rows_unused = r.active_constraints == 0 && r.iterations == 0 &&
-                             (r.status == QpStatus::Success || r.status == QpStatus::Infeasible);
-    require(r.status == QpStatus::InvalidInput || rows_unused || hessian_rejected ||
+  } else if (ampc::fuzz::any_outside_domain(p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
+    const bool answered_before =
+        r.active_constraints == 0 && r.iterations == 0 &&
+        (r.status == QpStatus::Success || r.status == QpStatus::Infeasible);
+    require(r.status == QpStatus::InvalidInput || answered_before ||
                 r.status == QpStatus::NumericalIssue || r.status == QpStatus::NonFiniteInput ||
-                (!hessian_read && r.status == QpStatus::NotConfigured),
-            "A outside the numeric domain is InvalidInput once its rows are used");
+                r.status == QpStatus::NonConvex || r.status == QpStatus::NotConfigured,
+            "data outside the numeric domain is InvalidInput once the iteration needs them");
   }
   if (r.status == QpStatus::NotConfigured || r.status == QpStatus::NonFiniteInput ||
       r.status == QpStatus::InvalidInput || r.status == QpStatus::NonConvex ||
@@ -206,10 +200,16 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
       require(ax(i) <= p.ubA(i) + tol * (1 + std::abs(p.ubA(i))) + slack, "A x <= ubA");
     }
   }
+  // The objective of a computed x is known to the round-off of x itself: x solves H + δH with
+  // |δH_ij| ≲ Nv ε √(H_ii H_jj) (the Cholesky factor's entries are bounded by √H_ii), so ½xᵀHx
+  // is uncertain by about Nv² ε (Σ √H_ii |x_i|)², which |xᵀHx| underestimates when x lies near
+  // H's soft directions (cond 1e13: regression_objective_soft_direction).
   const double objective = p.objective(r.x);
+  const double soft = p.H.diagonal().cwiseAbs().cwiseSqrt().cwiseProduct(r.x.cwiseAbs()).sum();
   require(
       std::abs(objective - r.objective) <=
-          1e-6 * (1 + std::abs(objective) + std::abs(p.g.dot(r.x)) + std::abs(r.x.dot(p.H * r.x))),
+          1e-6 * (1 + std::abs(objective) + std::abs(p.g.dot(r.x)) + std::abs(r.x.dot(p.H * r.x))) +
+              Nv * Nv * eps * soft * soft,
       "reported objective");
 
   // KKT residuals relative to the size of their terms; only meaningful when H is not close to

@@ -213,7 +213,8 @@ TEST_CASE("bad input: kkt_residual of a non-finite point is infinite") {
 
 // Found by fuzzing (fuzz/corpus/qp_solver/regression_objective_overflow): g near the overflow
 // threshold gives a finite x0 = −H⁻¹g but an infinite objective gᵀx0/2. Such a g is outside the
-// numeric domain now; inside it, a tiny H still makes x0 = −H⁻¹g huge and the objective overflow.
+// numeric domain, which the fast path does not need (its answer is exact or an overflow); inside
+// it, a tiny H still makes x0 = −H⁻¹g huge and the objective overflow.
 TEST_CASE("bad input: an objective that overflows is NumericalIssue, not Success with ±Inf") {
   ampc::QpProblem<2, 0> p;
   p.H.setIdentity();
@@ -221,7 +222,7 @@ TEST_CASE("bad input: an objective that overflows is NumericalIssue, not Success
   p.lb.setConstant(-ampc::infinity<double>);
   p.ub.setConstant(ampc::infinity<double>);
   ampc::ActiveSetSolver<2, 0> solver;
-  CHECK(solver.solve(p).status == ampc::QpStatus::InvalidInput);
+  CHECK(solver.solve(p).status == ampc::QpStatus::NumericalIssue);
   check_failure_point(solver.result());
   p.H = 1e-150 * ampc::Matrix<2, 2>::Identity();
   p.g.setConstant(1e150);  // x0 = −1e300, gᵀx0 = −2e450
@@ -389,9 +390,9 @@ TEST_CASE("bad input: a row norm that overflows never gives Success with a viola
 }
 
 // The numeric domain (docs/robustness.md): just inside it the contract holds, just outside it
-// every entry point refuses with InvalidInput and changes nothing (Hessian, warm start). A is
-// checked where its rows are used, here a constrained problem (the unconstrained fast path is
-// exact for any finite A and does not look).
+// every entry point refuses with InvalidInput and changes nothing (Hessian, warm start). g, A
+// and the bounds are checked when the dual iteration needs them, here a constrained problem (the
+// unconstrained fast path is exact for any finite data and does not look).
 TEST_CASE_TEMPLATE("numeric domain: the edges of H, g, A and the bounds", Scalar, double, float) {
   using Domain = ampc::NumericDomain<Scalar>;
   const Scalar big = Domain::max_magnitude, tiny = Domain::min_magnitude;

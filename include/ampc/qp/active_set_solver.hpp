@@ -100,11 +100,11 @@ class ActiveSetSolver {
 
   /// The hot path: solves `problem` with the Hessian of the last successful @ref set_hessian /
   /// @ref solve (`problem.H` is ignored), warm-started from the previous working set.
-  /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings, a finite
-  ///         entry of g or a bound outside the @ref NumericDomain (checked before the rest; it
-  ///         changes nothing, the warm start stays), a changed A outside it once the rows are
-  ///         needed (the unconstrained fast path, exact for any finite A, does not check A) or
-  ///         lb = +∞ / ub = −∞;
+  /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings,
+  ///         lb = +∞ / ub = −∞, or a finite entry of g, A or a bound outside the
+  ///         @ref NumericDomain once the dual iteration needs the data (it changes nothing, the
+  ///         warm start stays; the unconstrained fast path and crossed bounds answer before,
+  ///         exactly for any finite data, so the hot path pays nothing for the domain);
   ///         NonFiniteInput when g, A or a bound holds NaN/Inf; NumericalIssue when finite data
   ///         overflow (−H⁻¹g, A x₀, the iteration) or the final point cannot be certified on every
   ///         finite side (a row value of ∞ − ∞); Infeasible for crossed bounds or an empty feasible
@@ -113,10 +113,7 @@ class ActiveSetSolver {
     iterations_ = 0;
     if (!has_hessian_) return fail(QpStatus::NotConfigured);
     if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
-    bool outside_domain = false;
-    const QpStatus input = check_bounds(problem, outside_domain);
-    // Data outside the numeric domain change nothing: the warm start stays for the next call.
-    if (outside_domain) return reject(QpStatus::InvalidInput);
+    const QpStatus input = check_bounds(problem);
     if (input != QpStatus::Success && input != QpStatus::Infeasible) return fail(input);
     unconstrained_minimizer(problem.g);
     detail::multiply(problem.A, x0_, ax_);
@@ -132,7 +129,9 @@ class ActiveSetSolver {
     }
     if (unconstrained_is_feasible(problem)) return finish_unconstrained(problem);
 
-    if (!cache_rows(problem)) return reject(QpStatus::InvalidInput);
+    // The dual iteration multiplies the data with each other (violations, step lengths, Jᵀg):
+    // from here on the numeric domain is needed. Refused before the warm start is touched.
+    if (!in_domain(problem) || !cache_rows(problem)) return reject(QpStatus::InvalidInput);
     cache_bounds(problem);
     QpStatus status = QpStatus::Infeasible;
     if (working_set_size_ > 0) {
@@ -221,35 +220,38 @@ class ActiveSetSolver {
   }
 
   /// Checks the bounds: NonFiniteInput for NaN, InvalidInput for wrong-sign infinities,
-  /// Infeasible for crossed bounds; @p outside_domain when a finite entry of the bounds or of g
-  /// is outside the numeric domain. A branch-free loop the compiler can vectorize (it runs on
-  /// every call, and the domain test rides along at no extra pass). g and A are checked for
-  /// NaN/Inf through x0 = −H⁻¹g and A x0 instead: IEEE arithmetic makes every entry of x0
+  /// Infeasible for crossed
+  /// bounds. A branch-free loop the compiler can vectorize (it runs on every call). g and A are
+  /// checked through x0 = −H⁻¹g and A x0 instead: IEEE arithmetic makes every entry of x0
   /// non-finite when one of g is (H⁻¹ has a positive diagonal, and 0·∞ is NaN), and a row of A x0
-  /// non-finite when one of its coefficients is. A's domain is checked where its rows are used
-  /// (@ref cache_rows).
-  [[nodiscard]] QpStatus check_bounds(const Problem& p, bool& outside_domain) const noexcept {
-    using Domain = NumericDomain<Scalar>;
+  /// non-finite when one of its coefficients is.
+  [[nodiscard]] QpStatus check_bounds(const Problem& p) const noexcept {
     const Scalar tol = settings_.primal_tolerance;
     int not_a_number = 0;  // int flags: branch-free, and no bitwise-on-bool warnings
     int invalid = 0;
     int crossed = 0;
-    typename Domain::Bits outside = 0;
     const auto check = [&](const auto& lo, const auto& hi) {
       for (int i = 0; i < lo.size(); ++i) {
         not_a_number |= int(lo(i) != lo(i)) | int(hi(i) != hi(i));
         // `<` and `>` are false for NaN, so this also flags NaN bounds.
         invalid |= int(!(lo(i) < infinity<Scalar>)) | int(!(hi(i) > -infinity<Scalar>));
         crossed |= int(lo(i) - hi(i) > tol * (Scalar(1) + std::abs(hi(i))));
-        outside |= Domain::outside(lo(i)) | Domain::outside(hi(i));
       }
     };
     check(p.lb, p.ub);
     check(p.lbA, p.ubA);
-    outside_domain = outside != 0 || !in_numeric_domain(p.g);
     if (not_a_number) return QpStatus::NonFiniteInput;
     if (invalid) return QpStatus::InvalidInput;
     return crossed ? QpStatus::Infeasible : QpStatus::Success;
+  }
+
+  /// Whether the finite entries of g and the bounds lie in the numeric domain (A: @ref cache_rows).
+  /// The unconstrained fast path and crossed bounds answer before this is needed: x0 = −H⁻¹g is
+  /// the optimum once it lies within the sides, and crossed bounds are infeasible, whatever the
+  /// size of the finite data (an overflow of x0, A x0 or the objective is NumericalIssue).
+  [[nodiscard]] static bool in_domain(const Problem& p) noexcept {
+    return in_numeric_domain(p.g) && in_numeric_domain(p.lb) && in_numeric_domain(p.ub) &&
+           in_numeric_domain(p.lbA) && in_numeric_domain(p.ubA);
   }
 
   /// Validates H and computes its Cholesky factor; \f$L^{-T}\f$ and \f$H^{-1}\f$ are marked as not
@@ -320,8 +322,7 @@ class ActiveSetSolver {
   /// Keeps Aᵀ (contiguous rows) and the inverse row norms; a changed A invalidates the
   /// factorization. (A is finite here, so a zero difference means an equal matrix.) A changed A
   /// must lie in the numeric domain, else false and nothing changes: the rows' domain costs one
-  /// pass per change of A, none for the constant A of an MPC. The unconstrained fast path does
-  /// not get here: it only compares A x0 with the sides, exact for any finite A.
+  /// pass per change of A, none for the constant A of an MPC.
   [[nodiscard]] bool cache_rows(const Problem& p) noexcept {
     if constexpr (Nc > 0) {
       if (rows_cached_ && (p.A - A_).cwiseAbs().maxCoeff() == Scalar(0)) return true;
