@@ -6,8 +6,9 @@
 #   2. runs each target from a scratch corpus seeded with fuzz/corpus/<target>/, for a time
 #      budget with -fork=N (a finding is kept and the run goes on) or an execution budget in one
 #      process;
-#   3. merges the inputs that add coverage into fuzz/corpus/<target>/ (-merge=1: a minimal set,
-#      files named by their SHA-1), unless --no-merge;
+#   3. merges the inputs that add coverage into fuzz/corpus/<target>/ (-merge=1 on edges only,
+#      -use_counters=0: hit counts would keep hundreds of near-copies; files named by their
+#      SHA-1), at most --max-kb of them per target (the smallest first), unless --no-merge;
 #   4. replays the grown corpus with the asan preset's fuzz_replay_<target> (ASan + UBSan, the
 #      allocation counters live: the exploration build has no allocator hooks);
 #   5. writes a markdown table (executions, exec/s, coverage, features, corpus size, findings,
@@ -20,6 +21,7 @@
 #   --time-for T=S    a per-target time budget overriding -t (repeatable)
 #   --work DIR        scratch directory (default build/fuzz-campaign)
 #   --summary FILE    the markdown table (default <work>/summary.md)
+#   --max-kb K        cap on the merged additions per target (default 200: CI replays them)
 #   --no-merge        leave fuzz/corpus/ alone
 #   --no-build        use the existing builds
 #   --no-replay       skip the ASan replay
@@ -34,6 +36,7 @@ runs=""
 work="$root/build/fuzz-campaign"
 summary=""
 merge=1
+max_kb=200
 build=1
 replay=1
 declare -A time_for=()
@@ -46,6 +49,7 @@ while (($#)); do
     --time-for) time_for[${2%%=*}]=${2#*=}; shift 2 ;;
     --work) work=$2; shift 2 ;;
     --summary) summary=$2; shift 2 ;;
+    --max-kb) max_kb=$2; shift 2 ;;
     --no-merge) merge=0; shift ;;
     --no-build) build=0; shift ;;
     --no-replay) replay=0; shift ;;
@@ -113,7 +117,19 @@ for target in "${targets[@]}"; do
   found=$(find "$findings" -type f | wc -l)
   added=0
   if ((merge)); then
-    "$fuzzer" -merge=1 "$seeds" "$corpus" >"$work/$target-merge.log" 2>&1
+    before_list="$work/$target-before.txt"
+    find "$seeds" -type f | sort >"$before_list"
+    "$fuzzer" -merge=1 -use_counters=0 "$seeds" "$corpus" >"$work/$target-merge.log" 2>&1
+    # Keep the smallest additions within the cap; the largest go first.
+    mapfile -t new_files < <(find "$seeds" -type f | sort | comm -13 "$before_list" -)
+    if ((${#new_files[@]} > 0)); then
+      while IFS= read -r path; do
+        (($(stat -c %s "${new_files[@]}" | awk '{s += $1} END {print int(s / 1024)}') <= max_kb)) &&
+          break
+        rm -f "$path"
+        mapfile -t new_files < <(find "$seeds" -type f | sort | comm -13 "$before_list" -)
+      done < <(ls -S "${new_files[@]}")
+    fi
     added=$(($(find "$seeds" -type f | wc -l) - seeds_before))
   fi
   replayed="—"

@@ -485,7 +485,7 @@ TEST_CASE("transformation method: the edges of the numeric domain") {
   CHECK(fz::transformation_method(crisp_tiny, 2, first, reduced, serial()).status ==
         fz::FuzzyStatus::Success);
 
-  const double above = std::nextafter(big, ampc::infinity<double>);
+  const double above = std::nextafter(big, std::numeric_limits<double>::infinity());
   const double below = std::nextafter(tiny, 0.0);
   int evaluations = 0;
   const auto counting = [&evaluations](Span p) {
