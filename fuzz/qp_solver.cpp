@@ -204,12 +204,17 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
   // |δH_ij| ≲ Nv ε √(H_ii H_jj) (the Cholesky factor's entries are bounded by √H_ii), so ½xᵀHx
   // is uncertain by about Nv² ε (Σ √H_ii |x_i|)², which |xᵀHx| underestimates when x lies near
   // H's soft directions (cond 1e13: regression_objective_soft_direction).
+  // And the solver uses H's lower triangle when H is asymmetric within √ε·max|H| (documented),
+  // so an objective of the full H differs by up to ½·max|H − Hᵀ|·‖x‖₁² (with an asymmetry of 6.4
+  // beside entries of 4.7e9: regression_objective_asymmetric_hessian).
   const double objective = p.objective(r.x);
   const double soft = p.H.diagonal().cwiseAbs().cwiseSqrt().cwiseProduct(r.x.cwiseAbs()).sum();
+  const double asymmetry = (p.H - p.H.transpose()).cwiseAbs().maxCoeff();
+  const double x_sum = r.x.template lpNorm<1>();
   require(
       std::abs(objective - r.objective) <=
           1e-6 * (1 + std::abs(objective) + std::abs(p.g.dot(r.x)) + std::abs(r.x.dot(p.H * r.x))) +
-              Nv * Nv * eps * soft * soft,
+              Nv * Nv * eps * soft * soft + 0.5 * asymmetry * x_sum * x_sum,
       "reported objective");
 
   // KKT residuals relative to the size of their terms; only meaningful when H is not close to
