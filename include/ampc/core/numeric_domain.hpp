@@ -77,7 +77,7 @@ struct NumericDomain {
     return Bits(b - 1 < min_bits - 1) | Bits(b - max_bits - 1 < infinity_bits - max_bits - 1);
   }
 
-  /// True when every coefficient of @p m passes @ref outside: each finite nonzero one has a
+  /// True when every coefficient of @p m passes `outside`: each finite nonzero one has a
   /// magnitude in [m, M]; NaN, ±∞ and zeros pass (see the class). One vectorized OR reduction.
   template <typename Derived>
   [[nodiscard]] static bool contains(const Eigen::DenseBase<Derived>& m) noexcept {

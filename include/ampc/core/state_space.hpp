@@ -79,7 +79,8 @@ struct DiscreteStateSpace {
     return A.allFinite() && B.allFinite() && C.allFinite() && D.allFinite() && std::isfinite(dt) &&
            dt > Scalar(0);
   }
-  /// True when every finite entry of A, B, C, D and dt lies in the @ref NumericDomain.
+  /// True when every finite entry of A, B, C, D and dt lies in the numeric domain
+  /// (`ampc::NumericDomain`).
   [[nodiscard]] bool is_in_numeric_domain() const noexcept {
     return in_numeric_domain(A) && in_numeric_domain(B) && in_numeric_domain(C) &&
            in_numeric_domain(D) && NumericDomain<Scalar>::contains(dt);
