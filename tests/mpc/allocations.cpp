@@ -101,7 +101,7 @@ TEST_CASE_TEMPLATE("LinearMpc, OffsetFreeMpc, AdaptiveMpc: step is allocation-fr
   CHECK(iterations > 0);
 
   // The model validity policy: rejected (unstable) models predict with the last accepted one,
-  // a non-finite model fails and an overflowing one restores the last accepted model; none of
+  // a non-finite model fails and a huge one (outside the numeric domain) is refused; none of
   // these paths allocates.
   const ampc::Matrix<4, 4, Scalar> unstable = Scalar(1.01) * sys.A;  // ρ = 1.01
   CHECK(count_allocations(
@@ -131,7 +131,7 @@ TEST_CASE_TEMPLATE("LinearMpc, OffsetFreeMpc, AdaptiveMpc: step is allocation-fr
     CHECK(scope.count() == 0);
   }
   CHECK(statuses[0] == ampc::MpcStatus::InvalidModel);
-  CHECK(statuses[1] == ampc::MpcStatus::InvalidModel);
+  CHECK(statuses[1] == ampc::MpcStatus::InvalidInput);  // outside the numeric domain
   CHECK(statuses[2] == ampc::MpcStatus::Success);
 
   // Soft output limits (constraint horizon 10): the larger QP is allocation-free too.

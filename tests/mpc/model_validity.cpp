@@ -357,18 +357,12 @@ TEST_CASE("model validity: NaN and overflowing models give InvalidModel; the fal
   CHECK(r_out.u == safe.safe_input(s.u_prev));
   CHECK(f.adaptive->accepted_B() == f.sys.B);
   CHECK(f.adaptive->rejected_models() == 0);
-  // A finite model inside the domain that overflows the prediction: stable A, the largest
-  // entry of B at the domain's edge (H = ΘᵀQΘ overflows). It passes the policy, so the rebuild
-  // fails: InvalidModel, and the last accepted model is restored for later rejected models.
-  const ampc::Matrix<4, 2> b_huge =
-      ampc::NumericDomain<double>::max_magnitude / f.sys.B.cwiseAbs().maxCoeff() * f.sys.B;
-  const auto& r1 = f.adaptive->step(f.sys.A, b_huge, s.x, s.y_ref, s.u_prev);
-  CHECK(r1.status == MpcStatus::InvalidModel);
-  CHECK(r1.model_check == ModelCheck::NonFinite);  // the prediction is not finite
-  CHECK(r1.u == safe.safe_input(s.u_prev));
-  CHECK(r1.predicted_outputs.allFinite());
-  CHECK(f.adaptive->accepted_B() == f.sys.B);
   CHECK(ampc::test::relative_error(f.adaptive->hessian(), f.linear->hessian()) == 0.0);
+  // (Inside the domain a stable A with B at its edge gives H ≈ 7e305, finite: an overflowing
+  // prediction from a model that passes the policy needs data outside the domain now. The
+  // rebuild-failure path, its InvalidModel and the restored fallback are covered with the
+  // policy disabled in adaptive_mpc.cpp › non-finite models give InvalidModel; overflowing
+  // ones are rejected.)
 
   // A rejected model now predicts with the nominal model: exactly the LinearMpc step.
   const auto& r2 = f.adaptive->step(1.05 * f.sys.A, f.sys.B, s.x, s.y_ref, s.u_prev);
