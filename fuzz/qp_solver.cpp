@@ -149,13 +149,20 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
                 r.status == QpStatus::NonConvex || r.status == QpStatus::NotConfigured,
             "NaN data is rejected");
   }
-  // The numeric domain: a finite entry outside it is InvalidInput, whatever else the data hold
-  // (it is checked first; only resolve() without a Hessian answers NotConfigured before).
-  if ((hessian_read && ampc::fuzz::outside_domain(p.H)) ||
-      ampc::fuzz::any_outside_domain(p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
-    require(r.status == QpStatus::InvalidInput ||
-                (!hessian_read && r.status == QpStatus::NotConfigured),
-            "data outside the numeric domain is InvalidInput");
+  // The numeric domain. A finite H outside it is InvalidInput before anything else; g, A and
+  // the bounds once the dual iteration needs them: the paths that answer before (the
+  // unconstrained fast path, crossed bounds, an overflow of x0, A x0 or the objective, a
+  // rejected or missing Hessian) may answer without looking.
+  if (hessian_read && ampc::fuzz::outside_domain(p.H)) {
+    require(r.status == QpStatus::InvalidInput, "H outside the numeric domain is InvalidInput");
+  } else if (ampc::fuzz::any_outside_domain(p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
+    const bool answered_before =
+        r.active_constraints == 0 && r.iterations == 0 &&
+        (r.status == QpStatus::Success || r.status == QpStatus::Infeasible);
+    require(r.status == QpStatus::InvalidInput || answered_before ||
+                r.status == QpStatus::NumericalIssue || r.status == QpStatus::NonFiniteInput ||
+                r.status == QpStatus::NonConvex || r.status == QpStatus::NotConfigured,
+            "data outside the numeric domain is InvalidInput once the iteration needs them");
   }
   if (r.status == QpStatus::NotConfigured || r.status == QpStatus::NonFiniteInput ||
       r.status == QpStatus::InvalidInput || r.status == QpStatus::NonConvex ||
@@ -193,10 +200,21 @@ void check_result(const ampc::QpProblem<Nv, Nc>& p, const ampc::QpResult<Nv, Nc>
       require(ax(i) <= p.ubA(i) + tol * (1 + std::abs(p.ubA(i))) + slack, "A x <= ubA");
     }
   }
+  // The objective of a computed x is known to the round-off of x itself: x solves H + δH with
+  // |δH_ij| ≲ Nv ε √(H_ii H_jj) (the Cholesky factor's entries are bounded by √H_ii), so ½xᵀHx
+  // is uncertain by about Nv² ε (Σ √H_ii |x_i|)², which |xᵀHx| underestimates when x lies near
+  // H's soft directions (cond 1e13: regression_objective_soft_direction).
+  // And the solver uses H's lower triangle when H is asymmetric within √ε·max|H| (documented),
+  // so an objective of the full H differs by up to ½·max|H − Hᵀ|·‖x‖₁² (with an asymmetry of 6.4
+  // beside entries of 4.7e9: regression_objective_asymmetric_hessian).
   const double objective = p.objective(r.x);
+  const double soft = p.H.diagonal().cwiseAbs().cwiseSqrt().cwiseProduct(r.x.cwiseAbs()).sum();
+  const double asymmetry = (p.H - p.H.transpose()).cwiseAbs().maxCoeff();
+  const double x_sum = r.x.template lpNorm<1>();
   require(
       std::abs(objective - r.objective) <=
-          1e-6 * (1 + std::abs(objective) + std::abs(p.g.dot(r.x)) + std::abs(r.x.dot(p.H * r.x))),
+          1e-6 * (1 + std::abs(objective) + std::abs(p.g.dot(r.x)) + std::abs(r.x.dot(p.H * r.x))) +
+              Nv * Nv * eps * soft * soft + 0.5 * asymmetry * x_sum * x_sum,
       "reported objective");
 
   // KKT residuals relative to the size of their terms; only meaningful when H is not close to
@@ -231,7 +249,7 @@ template <int Nv, int Nc>
 struct Solvers {
   ampc::ActiveSetSolver<Nv, Nc> warm;
   ampc::ActiveSetSolver<Nv, Nc> cold;
-  /// The Hessian `warm` holds: a solve() refused for data outside the numeric domain keeps the
+  /// The Hessian `warm` holds: a solve() refused for an H outside the numeric domain keeps the
   /// one of an earlier problem of the input, which its resolve() then uses.
   ampc::Matrix<Nv, Nv> warm_hessian = ampc::Matrix<Nv, Nv>::Identity();
 };
@@ -260,9 +278,7 @@ void exercise(FuzzInput& in, ampc::QpProblem<Nv, Nc>& p) {
   const ampc::QpResult<Nv, Nc> first = warm.solve(p);
   require(allocations.count() == 0, "solve allocates nothing");
   check_result(p, first, settings, cond, /*hessian_read=*/true);
-  if (!ampc::fuzz::any_outside_domain(p.H, p.g, p.A, p.lb, p.ub, p.lbA, p.ubA)) {
-    warm_hessian = p.H;  // stored, or forgotten with the whole Hessian
-  }
+  if (!ampc::fuzz::outside_domain(p.H)) warm_hessian = p.H;  // factorized (or forgotten)
 
   cold.reset();
   const ampc::QpResult<Nv, Nc>& reference = cold.solve(p);

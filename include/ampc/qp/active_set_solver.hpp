@@ -89,14 +89,13 @@ class ActiveSetSolver {
   /// factor always, \f$L^{-T}\f$ only when a constraint is active, \f$H^{-1}\f$ never (a
   /// following resolve() reuses the factor; call set_hessian() for a constant H).
   /// @return the result (also kept, see @ref result); `status` as documented on @ref QpResult,
-  ///         and the statuses of @ref set_hessian for a rejected H
+  ///         and the statuses of @ref set_hessian for a rejected H (an H outside the
+  ///         @ref NumericDomain changes nothing; the rest of the data is checked as by
+  ///         @ref resolve, after the new H was factorized)
   [[nodiscard]] const Result& solve(const Problem& problem) noexcept {
     iterations_ = 0;
-    // Refused before the factorization, so that nothing changes (resolve checks the same).
-    if (!in_numeric_domain(problem.H) || !in_domain(problem.vectors()) ||
-        (!constraints_equal(problem.A) && !in_numeric_domain(problem.A))) {
-      return reject(QpStatus::InvalidInput);
-    }
+    // H is refused before the factorization, so that nothing changes; resolve checks the rest.
+    if (!in_numeric_domain(problem.H)) return reject(QpStatus::InvalidInput);
     const QpStatus setup = factorize(problem.H);
     if (setup != QpStatus::Success) return fail(setup);
     return resolve(problem);
@@ -120,9 +119,11 @@ class ActiveSetSolver {
   /// (`problem.H` is ignored) and `problem.A`, which is set as by @ref set_constraints when it
   /// differs from the one set (one comparison when it does not), warm-started from the previous
   /// working set. The hot path with a constant A is the @ref QpVectors overload.
-  /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings, a finite
-  ///         entry of g, A or a bound outside the @ref NumericDomain (checked before the
-  ///         rest; it changes nothing, the warm start stays) or lb = +∞ / ub = −∞;
+  /// @return NotConfigured when no Hessian is set; InvalidInput for invalid settings,
+  ///         lb = +∞ / ub = −∞, a finite entry of a new A outside the @ref NumericDomain, or
+  ///         one of g or a bound once the dual iteration needs them (it changes nothing, the
+  ///         warm start stays; the unconstrained fast path and crossed bounds answer before,
+  ///         exactly for any finite data, so the hot path pays nothing for the domain);
   ///         NonFiniteInput when g, A or a bound holds NaN/Inf; NumericalIssue when finite data
   ///         overflow (−H⁻¹g, A x₀, the iteration) or the final point cannot be certified on every
   ///         finite side (a row value of ∞ − ∞); Infeasible for crossed bounds or an empty feasible
@@ -131,7 +132,6 @@ class ActiveSetSolver {
     iterations_ = 0;
     if (!has_hessian_) return fail(QpStatus::NotConfigured);
     if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
-    if (!in_domain(problem.vectors())) return reject(QpStatus::InvalidInput);
     if (!constraints_equal(problem.A)) {
       const QpStatus rows = set_constraints(problem.A);
       if (rows == QpStatus::InvalidInput) return reject(rows);
@@ -149,7 +149,6 @@ class ActiveSetSolver {
     iterations_ = 0;
     if (!has_hessian_ || !rows_cached_) return fail(QpStatus::NotConfigured);
     if (!settings_.is_valid()) return fail(QpStatus::InvalidInput);
-    if (!in_domain(vectors)) return reject(QpStatus::InvalidInput);
     return solve_with_set_matrices(vectors);
   }
 
@@ -270,6 +269,9 @@ class ActiveSetSolver {
     }
     if (unconstrained_is_feasible(p)) return finish_unconstrained(p);
 
+    // The dual iteration multiplies the data with each other (violations, step lengths, Jᵀg):
+    // from here on the numeric domain is needed. Refused before the warm start is touched.
+    if (!in_domain(p)) return reject(QpStatus::InvalidInput);
     cache_bounds(p);
     QpStatus status = QpStatus::Infeasible;
     if (working_set_size_ > 0) {
@@ -293,10 +295,11 @@ class ActiveSetSolver {
     }
   }
 
-  /// Whether the finite entries of g and the bounds lie in the numeric domain (NaN and ±∞
-  /// are judged by the other checks; A is checked when it is set). Refusing before anything
-  /// else keeps the Hessian and the warm start of the previous call: an out-of-domain call
-  /// changes nothing.
+  /// Whether the finite entries of g and the bounds lie in the numeric domain (A is checked when
+  /// it is set). The unconstrained fast path and crossed bounds answer before this is needed:
+  /// x0 = −H⁻¹g is the optimum once it lies within the sides, and crossed bounds are infeasible,
+  /// whatever the size of the finite data (an overflow of x0, A x0 or the objective is
+  /// NumericalIssue).
   [[nodiscard]] static bool in_domain(const Vectors& p) noexcept {
     return in_numeric_domain(p.g) && in_numeric_domain(p.lb) && in_numeric_domain(p.ub) &&
            in_numeric_domain(p.lbA) && in_numeric_domain(p.ubA);
