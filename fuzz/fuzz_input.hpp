@@ -21,11 +21,16 @@ namespace ampc::fuzz {
 
 using Domain = NumericDomain<double>;
 
+/// The smallest magnitude the harnesses generate inside the domain (2^-503, the domain's lower
+/// end before it was lowered to min()): products of two generated entries stay normal, and the
+/// seeds keep decoding to the data they were found with.
+inline constexpr double generated_min_magnitude = 0x1p-503;
+
 /// @p x with its binary exponent folded into the domain's [ilogb(m), ilogb(M) − 1] (x itself
 /// when it is zero or not finite).
 [[nodiscard]] inline double fold_into_domain(double x) noexcept {
   if (!std::isfinite(x) || x == 0.0) return x;
-  const int lowest = std::ilogb(Domain::min_magnitude);
+  const int lowest = std::ilogb(generated_min_magnitude);
   const int range = std::ilogb(Domain::max_magnitude) - lowest;
   const int exponent = std::ilogb(x);
   const double significand = std::scalbn(std::abs(x), -exponent);  // in [1, 2)
@@ -75,8 +80,8 @@ class FuzzInput {
                                            -Domain::max_magnitude,
                                            1e150,
                                            -1e150,
-                                           Domain::min_magnitude,
-                                           -Domain::min_magnitude,
+                                           generated_min_magnitude,
+                                           -generated_min_magnitude,
                                            0.0,
                                            -0.0,
                                            1e-150};

@@ -495,7 +495,7 @@ TEST_CASE("transformation method: the edges of the numeric domain") {
   for (const Params& outside :
        {Params{{1.0, 2.0, 3.0}, {1.0, 2.0, above}}, Params{{1.0, 2.0, 3.0}, {below, 1.0, 2.0}},
         Params{{1.0, 2.0, 3.0}, {-below, -below, -below}},
-        Params{{1.0, 2.0, 3.0}, {1e-151, fz::Spread{0.999}}}}) {
+        Params{{1.0, 2.0, 3.0}, {1e-306, fz::Spread{0.999}}}}) {
     const auto refused = fz::transformation_method(outside, 2, counting, reduced, serial());
     CHECK(refused.status == fz::FuzzyStatus::InvalidInput);
     CHECK(refused.failed_index == 1);

@@ -274,7 +274,7 @@ TEST_CASE("LinearMpc: a pinned input (u_min = u_max) and tiny data are solved, d
     CHECK(r.u.allFinite());
     CHECK(r.u.cwiseAbs().maxCoeff() <= 1e6 * tiny);
   }
-  for (const double tiny : {4.9e-324, 1e-310, 1e-200}) {
+  for (const double tiny : {4.9e-324, 1e-310, std::nextafter(2.2250738585072014e-308, 0.0)}) {
     CAPTURE(tiny);
     const auto& r = mpc->step(Mpc::StateVector::Constant(tiny), Mpc::OutputSequence::Constant(tiny),
                               Mpc::InputVector::Constant(tiny));

@@ -397,9 +397,9 @@ TEST_CASE_TEMPLATE("numeric domain: the edges of H, g, A and the bounds", Scalar
   using Domain = ampc::NumericDomain<Scalar>;
   const Scalar big = Domain::max_magnitude, tiny = Domain::min_magnitude;
   const Scalar inf = ampc::infinity<Scalar>;
-  // The limits follow the type: M² and m² keep 2^16 of headroom.
+  // The limits follow the type: M² keeps 2^16 of headroom, m is the smallest normal number.
   CHECK(big * big <= std::numeric_limits<Scalar>::max() / Scalar(65536));
-  CHECK(tiny * tiny >= std::numeric_limits<Scalar>::min() * Scalar(65536));
+  CHECK(tiny == std::numeric_limits<Scalar>::min());
   CHECK(ampc::in_numeric_domain(ampc::Vector<4, Scalar>(big, -tiny, 0, inf)));
   CHECK_FALSE(ampc::in_numeric_domain(ampc::Vector<1, Scalar>(std::nextafter(big, inf))));
   CHECK_FALSE(ampc::in_numeric_domain(ampc::Vector<1, Scalar>(-std::nextafter(tiny, Scalar(0)))));

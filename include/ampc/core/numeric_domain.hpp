@@ -14,18 +14,20 @@
 namespace ampc {
 
 /// The magnitudes every finite, nonzero input entry must have: \f$[m, M]\f$ with
-/// \f$M = 2^{\lfloor(e_{max} - 1 - h)/2\rfloor}\f$ and \f$m = 2^{\lceil(e_{min} - 1 +
-/// h)/2\rceil}\f$, \f$e_{max}, e_{min}\f$ the exponent limits of `std::numeric_limits<Scalar>`
-/// (max() lies in \f$[2^{e_{max}-1}, 2^{e_{max}})\f$, min() is \f$2^{e_{min}-1}\f$) and \f$h\f$ =
+/// \f$M = 2^{\lfloor(e_{max} - 1 - h)/2\rfloor}\f$ and \f$m = 2^{e_{min} - 1}\f$ = min(), the
+/// smallest normal number, \f$e_{max}, e_{min}\f$ the exponent limits of
+/// `std::numeric_limits<Scalar>` (max() lies in \f$[2^{e_{max}-1}, 2^{e_{max}})\f$) and \f$h\f$ =
 /// @ref headroom_bits.
 ///
 /// Why: every algorithm of ampc forms products of two entries (A x, Cᵀ P C, ΘᵀQΘ, gᵀx) and
-/// sums them. With both factors in the domain a product lies in
-/// \f$[2^h \cdot min(), 2^{e_{max} - 1 - h}]\f$: a sum of up to \f$2^h\f$ of them stays below
-/// \f$2^{e_{max}-1} \le max()\f$, and no product underflows into the subnormal range, where it
-/// would lose bits silently (C P Cᵀ of denormal data reads 0; a tiny pivot becomes one of 0 or
-/// ∞). For double that is [2^-503, 2^503] ≈ [3.8e-152, 2.6e151]; for float [2^-55, 2^55] ≈
-/// [2.8e-17, 3.6e16].
+/// sums them. With both factors below M a product is below \f$2^{e_{max} - 1 - h}\f$: a sum of
+/// up to \f$2^h\f$ of them stays below \f$2^{e_{max}-1} \le max()\f$. Subnormal inputs are
+/// refused (C P Cᵀ of denormal data reads 0; a tiny pivot becomes one of 0 or ∞). Tiny normal
+/// numbers are not: the loop's own state produces them (a decaying estimate, θ̂ growing from
+/// zero, a covariance's off-diagonal entries; refusing those below 2^((e_min − 1 + h)/2) made
+/// the float pendulum controllers fail 70 of 1000 cycles), and a product of two of them that
+/// underflows is negligible beside the sum it enters. For double that is [2^-1022, 2^503] ≈
+/// [2.2e-308, 2.6e151]; for float [2^-126, 2^55] ≈ [1.2e-38, 3.6e16].
 /// Overflow that compounds beyond one product (powers of A over a horizon, H⁻¹ of an
 /// ill-conditioned H) is still possible inside the domain and stays reported by the modules'
 /// own `NumericalIssue` / `InvalidModel` checks.
@@ -52,15 +54,15 @@ struct NumericDomain {
     return value;
   }
   using limits = std::numeric_limits<Scalar>;
-  // Integer halves rounded towards the inside of the domain: (1023 − 16)/2 and (127 − 16)/2
-  // truncate down; e_min − 1 + h is even for both IEEE types (−1022 + 16, −126 + 16).
+  // The integer half rounded towards the inside of the domain: (1023 − 16)/2 and (127 − 16)/2
+  // truncate down.
   static constexpr int max_exponent = (limits::max_exponent - 1 - headroom_bits) / 2;
-  static constexpr int min_exponent = (limits::min_exponent - 1 + headroom_bits) / 2;
+  static constexpr int min_exponent = limits::min_exponent - 1;
 
  public:
   /// M, the largest magnitude in the domain.
   static constexpr Scalar max_magnitude = power_of_two(max_exponent);
-  /// m, the smallest nonzero magnitude in the domain (m² = 2^h · min()).
+  /// m, the smallest nonzero magnitude in the domain: min(), the smallest normal number.
   static constexpr Scalar min_magnitude = power_of_two(min_exponent);
 
   /// Unsigned integer of the Scalar's width, for the bit-pattern test of @ref outside.

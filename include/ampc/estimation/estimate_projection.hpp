@@ -69,8 +69,13 @@ class EstimateProjection {
     if ((slack.array() >= Scalar(0)).all()) return EstimationStatus::Success;
     const Cholesky<N, Scalar> llt(P);
     if (!llt.ok()) return EstimationStatus::CovarianceNotPositiveDefinite;
-    problem_.A = constraints_.G * llt.matrixL();
-    problem_.ubA = slack;
+    // Entries below the smallest normal number (tiny covariances, in float) are zero to the
+    // solver's precision, and the solver refuses subnormal data (its numeric domain).
+    const auto flush = [](const auto& m) {
+      return (m.array().abs() < std::numeric_limits<Scalar>::min()).select(Scalar(0), m);
+    };
+    problem_.A = flush(constraints_.G * llt.matrixL());
+    problem_.ubA = flush(slack);
     const auto& qp = solver_.resolve(problem_);
     if (qp.status == QpStatus::Infeasible) {
       solver_.reset();
