@@ -7,7 +7,7 @@ int main() {
   ampc::AdaptiveMpc<2, 1, 1, 10, 3> mpc;
   const ampc::Vector<3> x_augmented = ampc::Vector<3>::Zero();
   const auto reference = decltype(mpc)::constant_reference(ampc::Vector<1>::Ones());
-  return static_cast<int>(mpc.step(ampc::Matrix<2, 2>::Identity(), ampc::Matrix<2, 1>::Zero(),
-                                    x_augmented, reference)
-                              .status);
+  return static_cast<int>(
+      mpc.step(ampc::Matrix<2, 2>::Identity(), ampc::Matrix<2, 1>::Zero(), x_augmented, reference)
+          .status);
 }
