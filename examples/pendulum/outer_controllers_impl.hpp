@@ -75,28 +75,19 @@ template <int Ns, typename Scalar, typename Filter>
 }
 
 /// The UKF step followed by the projection of its estimate onto the parameter constraints; the
-/// @p v with its subnormal entries set to zero. In float the loop's own values (θ̂ growing from
-/// zero through tiny cross-covariances, the first inputs after rest) can become subnormal,
-/// which the filters refuse as outside their numeric domain; to the filters' precision they
-/// are zero.
-template <typename Vector>
-[[nodiscard]] Vector flush_subnormals(const Vector& v) noexcept {
-  using Scalar = typename Vector::Scalar;
-  return (v.array().abs() < std::numeric_limits<Scalar>::min()).select(Scalar(0), v);
-}
-
 /// decision's estimator status is the first failure (a failed call changes nothing).
 template <typename Filter, typename Projection, typename Scalar>
 void estimate_parameters(Filter& filter, Projection& projection, bool constrained,
                          const ampc::Vector<2, Scalar>& y, const ampc::Vector<2, Scalar>& u_prev,
                          BasicControlDecision<Scalar>& decision) noexcept {
-  decision.estimator_status = filter.step(flush_subnormals(y), flush_subnormals(u_prev));
+  decision.estimator_status =
+      filter.step(ampc::flush_subnormals(y), ampc::flush_subnormals(u_prev));
   if (!constrained || !decision.estimator_ok()) return;
   const ampc::EstimationStatus projected = projection.project(filter.state(), filter.covariance());
   if (projected != ampc::EstimationStatus::Success) {
     decision.estimator_status = projected;
   } else if (projection.active_rows() > 0) {
-    decision.estimator_status = filter.set_state(flush_subnormals(projection.projected()));
+    decision.estimator_status = filter.set_state(ampc::flush_subnormals(projection.projected()));
   }
 }
 
@@ -157,7 +148,7 @@ void BasicNominalController<Scalar>::step(const ampc::Vector<2, Scalar>& y,
   // y was measured with the carts at the previous set-point, which was applied since the last
   // sample: it is both the filter's input and its feedthrough input.
   decision.estimator_status =
-      filter_.step(detail::flush_subnormals(y), detail::flush_subnormals(mpc_.last_input()));
+      filter_.step(ampc::flush_subnormals(y), ampc::flush_subnormals(mpc_.last_input()));
   const auto& answer = mpc_.step(filter_.state(), preview);
   detail::report(answer, decision);
 }
@@ -213,7 +204,7 @@ void BasicDisturbanceRejectionController<Scalar>::step(
     const ampc::Vector<2, Scalar>& y, const BasicReferencePreview<Scalar>& preview,
     BasicControlDecision<Scalar>& decision) noexcept {
   decision.estimator_status =
-      filter_.step(detail::flush_subnormals(y), detail::flush_subnormals(mpc_.last_input()));
+      filter_.step(ampc::flush_subnormals(y), ampc::flush_subnormals(mpc_.last_input()));
   const ampc::Vector<2, Scalar> d = filter_.state().template tail<2>();
   const auto& answer = mpc_.step(filter_.state().template head<4>(), d, preview);
   detail::report(answer, decision);

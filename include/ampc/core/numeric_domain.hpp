@@ -117,4 +117,15 @@ template <typename Derived>
   return NumericDomain<typename Derived::Scalar>::contains(m);
 }
 
+/// @p m with its subnormal coefficients set to zero, for values the loop computes itself (tiny
+/// covariances, θ̂ growing from zero) before they reach an entry point that refuses
+/// subnormals: to the precision of the scalar type they are zero.
+template <typename Derived>
+[[nodiscard]] typename Derived::PlainObject flush_subnormals(
+    const Eigen::DenseBase<Derived>& m) noexcept {
+  using Scalar = typename Derived::Scalar;
+  return (m.derived().array().abs() < std::numeric_limits<Scalar>::min())
+      .select(Scalar(0), m.derived());
+}
+
 }  // namespace ampc

@@ -5,6 +5,7 @@
 /// MPC kept inside a set where the adapted model stays physical.
 
 #include <ampc/core/cholesky.hpp>
+#include <ampc/core/numeric_domain.hpp>
 #include <ampc/core/types.hpp>
 #include <ampc/estimation/estimation_status.hpp>
 #include <ampc/estimation/parameter_constraints.hpp>
@@ -71,11 +72,8 @@ class EstimateProjection {
     if (!llt.ok()) return EstimationStatus::CovarianceNotPositiveDefinite;
     // Entries below the smallest normal number (tiny covariances, in float) are zero to the
     // solver's precision, and the solver refuses subnormal data (its numeric domain).
-    const auto flush = [](const auto& m) {
-      return (m.array().abs() < std::numeric_limits<Scalar>::min()).select(Scalar(0), m);
-    };
-    problem_.A = flush(constraints_.G * llt.matrixL());
-    problem_.ubA = flush(slack);
+    problem_.A = flush_subnormals(constraints_.G * llt.matrixL());
+    problem_.ubA = flush_subnormals(slack);
     const auto& qp = solver_.resolve(problem_);
     if (qp.status == QpStatus::Infeasible) {
       solver_.reset();
