@@ -8,6 +8,7 @@
 #include <ampc/estimation/estimate_projection.hpp>
 #include <ampc/estimation/estimation_status.hpp>
 #include <ampc/estimation/kalman_filter.hpp>
+#include <ampc/estimation/kalman_filter_base.hpp>
 #include <ampc/estimation/parameter_augmented_model.hpp>
 #include <ampc/estimation/parameter_constraints.hpp>
 #include <ampc/estimation/riccati.hpp>

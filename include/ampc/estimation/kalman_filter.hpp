@@ -7,6 +7,7 @@
 #include <ampc/core/state_space.hpp>
 #include <ampc/estimation/covariance.hpp>
 #include <ampc/estimation/estimation_status.hpp>
+#include <ampc/estimation/kalman_filter_base.hpp>
 #include <ampc/estimation/riccati.hpp>
 
 namespace ampc {
@@ -39,19 +40,14 @@ enum class KalmanGainMode {
 /// allocation-free, and leave the estimate untouched when they return a failure status.
 /// @tparam Nx states, @tparam Nu inputs, @tparam Ny outputs, @tparam Scalar double or float
 template <int Nx, int Nu, int Ny, typename Scalar = double>
-class KalmanFilter {
+class KalmanFilter : public KalmanFilterBase<Nx, Nu, Ny, Scalar> {
+  using Base = KalmanFilterBase<Nx, Nu, Ny, Scalar>;
+
  public:
-  static constexpr int num_states = Nx;                  ///< Nx
-  static constexpr int num_inputs = Nu;                  ///< Nu
-  static constexpr int num_outputs = Ny;                 ///< Ny
-  using scalar_type = Scalar;                            ///< floating-point type
+  // The shared types of the signatures below (documented on KalmanFilterBase).
+  using typename Base::GainMatrix, typename Base::InputVector, typename Base::OutputCovariance,
+      typename Base::OutputVector, typename Base::StateCovariance, typename Base::StateVector;
   using Model = DiscreteStateSpace<Nx, Nu, Ny, Scalar>;  ///< the filter's model
-  using StateVector = Vector<Nx, Scalar>;                ///< x̂, Nx
-  using InputVector = Vector<Nu, Scalar>;                ///< u, Nu
-  using OutputVector = Vector<Ny, Scalar>;               ///< y and the innovation ν, Ny
-  using StateCovariance = Matrix<Nx, Nx, Scalar>;        ///< P and Q, Nx×Nx
-  using OutputCovariance = Matrix<Ny, Ny, Scalar>;       ///< R and S, Ny×Ny
-  using GainMatrix = Matrix<Nx, Ny, Scalar>;             ///< K, Nx×Ny
 
   /// Unconfigured filter (x̂ = 0, P = I); cycle calls return NotConfigured until
   /// `configure` succeeds.
@@ -75,10 +71,7 @@ class KalmanFilter {
       return EstimationStatus::InvalidCovariance;
     }
     model_ = model;
-    q_ = Q;
-    r_ = R;
-    detail::symmetrize(q_);
-    detail::symmetrize(r_);
+    this->set_noise(Q, R);
     mode_ = KalmanGainMode::TimeVarying;
     configured_ = true;
     return EstimationStatus::Success;
@@ -177,7 +170,7 @@ class KalmanFilter {
     if (mode_ == KalmanGainMode::SteadyState) {
       const StateVector x = x_ + steady_.gain * nu;
       if (!all_finite(x) || !all_finite(nu)) return EstimationStatus::NumericalIssue;
-      commit(x, steady_.posterior, nu, steady_.s, steady_.gain, steady_.s_llt);
+      this->commit_update(x, steady_.posterior, nu, steady_.s, steady_.gain, steady_.s_llt);
       return EstimationStatus::Success;
     }
     const Matrix<Ny, Nx, Scalar> cp = model_.C * p_;
@@ -195,7 +188,7 @@ class KalmanFilter {
     }
     if (!detail::is_acceptable_covariance(p))
       return EstimationStatus::CovarianceNotPositiveDefinite;
-    commit(x, p, nu, s, k, llt);
+    this->commit_update(x, p, nu, s, k, llt);
     return EstimationStatus::Success;
   }
 
@@ -214,18 +207,6 @@ class KalmanFilter {
     return update(y, u);
   }
 
-  /// Current estimate x̂ (after the last successful predict or update), Nx.
-  [[nodiscard]] const StateVector& state() const noexcept { return x_; }
-  /// Covariance P of the current estimate, Nx×Nx.
-  [[nodiscard]] const StateCovariance& covariance() const noexcept { return p_; }
-  /// Innovation ν of the last successful update, Ny.
-  [[nodiscard]] const OutputVector& innovation() const noexcept { return innovation_; }
-  /// Innovation covariance S of the last successful update, Ny×Ny.
-  [[nodiscard]] const OutputCovariance& innovation_covariance() const noexcept { return s_; }
-  /// Normalized innovation squared νᵀS⁻¹ν of the last successful update.
-  [[nodiscard]] Scalar nis() const noexcept { return nis_; }
-  /// Gain K of the last successful update (the constant K∞ in steady-state mode), Nx×Ny.
-  [[nodiscard]] const GainMatrix& gain() const noexcept { return gain_; }
   /// Steady-state gain K∞ (zero until `use_steady_state_gain` succeeded), Nx×Ny.
   [[nodiscard]] const GainMatrix& steady_state_gain() const noexcept { return steady_.gain; }
   /// Steady-state a-priori covariance (the DARE solution; zero until computed), Nx×Nx.
@@ -234,16 +215,14 @@ class KalmanFilter {
   }
   /// The model in use.
   [[nodiscard]] const Model& model() const noexcept { return model_; }
-  /// Process-noise covariance Q (symmetrized), Nx×Nx.
-  [[nodiscard]] const StateCovariance& process_noise() const noexcept { return q_; }
-  /// Measurement-noise covariance R (symmetrized), Ny×Ny.
-  [[nodiscard]] const OutputCovariance& measurement_noise() const noexcept { return r_; }
   /// Current gain mode.
   [[nodiscard]] KalmanGainMode gain_mode() const noexcept { return mode_; }
   /// True once `configure` has succeeded.
   [[nodiscard]] bool is_configured() const noexcept { return configured_; }
 
  private:
+  using Base::p_, Base::q_, Base::r_, Base::x_;
+
   // (I − K C) P (I − K C)ᵀ + K R Kᵀ, symmetrized.
   [[nodiscard]] StateCovariance joseph(const StateCovariance& p,
                                        const GainMatrix& k) const noexcept {
@@ -251,18 +230,6 @@ class KalmanFilter {
     StateCovariance result = i_kc * p * i_kc.transpose() + k * r_ * k.transpose();
     detail::symmetrize(result);
     return result;
-  }
-
-  void commit(const StateVector& x, const StateCovariance& p, const OutputVector& nu,
-              const OutputCovariance& s, const GainMatrix& k,
-              const Cholesky<Ny, Scalar>& llt) noexcept {
-    x_ = x;
-    p_ = p;
-    innovation_ = nu;
-    s_ = s;
-    gain_ = k;
-    // NIS = νᵀ S⁻¹ ν = ‖L⁻¹ν‖² with S = L Lᵀ; +∞ (not NaN) when L⁻¹ν overflows.
-    nis_ = detail::normalized_innovation_squared(llt, nu);
   }
 
   struct SteadyState {
@@ -274,14 +241,6 @@ class KalmanFilter {
   };
 
   Model model_{};
-  StateCovariance q_ = StateCovariance::Zero();
-  OutputCovariance r_ = OutputCovariance::Identity();
-  StateVector x_ = StateVector::Zero();
-  StateCovariance p_ = StateCovariance::Identity();
-  OutputVector innovation_ = OutputVector::Zero();
-  OutputCovariance s_ = OutputCovariance::Identity();
-  GainMatrix gain_ = GainMatrix::Zero();
-  Scalar nis_ = Scalar(0);
   SteadyState steady_{};
   KalmanGainMode mode_ = KalmanGainMode::TimeVarying;
   bool configured_ = false;

@@ -7,6 +7,7 @@
 #include <ampc/core/types.hpp>
 #include <ampc/estimation/covariance.hpp>
 #include <ampc/estimation/estimation_status.hpp>
+#include <ampc/estimation/kalman_filter_base.hpp>
 #include <ampc/estimation/unscented_transform.hpp>
 
 #include <concepts>
@@ -65,19 +66,14 @@ concept MeasurementFunction = VectorFunctionOf<H, Nx, Nu, Ny, Scalar>;
 template <int Nx, int Nu, int Ny, typename Process, typename Measurement, typename Scalar = double>
 requires ProcessFunction<Process, Nx, Nu, Scalar> &&
     MeasurementFunction<Measurement, Nx, Nu, Ny, Scalar>
-class UnscentedKalmanFilter {
+class UnscentedKalmanFilter : public KalmanFilterBase<Nx, Nu, Ny, Scalar> {
+  using Base = KalmanFilterBase<Nx, Nu, Ny, Scalar>;
+
  public:
-  static constexpr int num_states = Nx;                ///< Nx
-  static constexpr int num_inputs = Nu;                ///< Nu
-  static constexpr int num_outputs = Ny;               ///< Ny
+  // The shared types of the signatures below (documented on KalmanFilterBase).
+  using typename Base::GainMatrix, typename Base::InputVector, typename Base::OutputCovariance,
+      typename Base::OutputVector, typename Base::StateCovariance, typename Base::StateVector;
   static constexpr int num_sigma_points = 2 * Nx + 1;  ///< 2Nx + 1
-  using scalar_type = Scalar;                          ///< floating-point type
-  using StateVector = Vector<Nx, Scalar>;              ///< x̂, Nx
-  using InputVector = Vector<Nu, Scalar>;              ///< u, Nu
-  using OutputVector = Vector<Ny, Scalar>;             ///< y and the innovation ν, Ny
-  using StateCovariance = Matrix<Nx, Nx, Scalar>;      ///< P and Q, Nx×Nx
-  using OutputCovariance = Matrix<Ny, Ny, Scalar>;     ///< R and S, Ny×Ny
-  using GainMatrix = Matrix<Nx, Ny, Scalar>;           ///< K, Nx×Ny
 
   /// Stores the callables; the filter is unconfigured (x̂ = 0, P = I) until `configure`.
   /// @param f process function, @param h measurement function
@@ -108,10 +104,7 @@ class UnscentedKalmanFilter {
       return EstimationStatus::InvalidParameters;
     }
     sigma_ = sigma;
-    q_ = Q;
-    r_ = R;
-    detail::symmetrize(q_);
-    detail::symmetrize(r_);
+    this->set_noise(Q, R);
     configured_ = true;
     return EstimationStatus::Success;
   }
@@ -196,12 +189,7 @@ class UnscentedKalmanFilter {
     }
     // P − K S Kᵀ is not a Joseph form: with extreme data round-off can make it indefinite.
     if (!accept_covariance(p)) return EstimationStatus::CovarianceNotPositiveDefinite;
-    x_ = x;
-    p_ = p;
-    innovation_ = nu;
-    s_ = s;
-    gain_ = k;
-    nis_ = detail::normalized_innovation_squared(llt, nu);
+    this->commit_update(x, p, nu, s, k, llt);
     return drawn;
   }
 
@@ -219,22 +207,6 @@ class UnscentedKalmanFilter {
     return updated;
   }
 
-  /// Current estimate x̂, Nx.
-  [[nodiscard]] const StateVector& state() const noexcept { return x_; }
-  /// Covariance P of the current estimate, Nx×Nx.
-  [[nodiscard]] const StateCovariance& covariance() const noexcept { return p_; }
-  /// Innovation ν of the last successful update, Ny.
-  [[nodiscard]] const OutputVector& innovation() const noexcept { return innovation_; }
-  /// Innovation covariance S of the last successful update, Ny×Ny.
-  [[nodiscard]] const OutputCovariance& innovation_covariance() const noexcept { return s_; }
-  /// Normalized innovation squared νᵀS⁻¹ν of the last successful update.
-  [[nodiscard]] Scalar nis() const noexcept { return nis_; }
-  /// Gain K of the last successful update, Nx×Ny.
-  [[nodiscard]] const GainMatrix& gain() const noexcept { return gain_; }
-  /// Process-noise covariance Q (symmetrized), Nx×Nx.
-  [[nodiscard]] const StateCovariance& process_noise() const noexcept { return q_; }
-  /// Measurement-noise covariance R (symmetrized), Ny×Ny.
-  [[nodiscard]] const OutputCovariance& measurement_noise() const noexcept { return r_; }
   /// The unscented-transform parameters in use.
   [[nodiscard]] const UnscentedParameters<Scalar>& parameters() const noexcept {
     return sigma_.parameters();
@@ -251,6 +223,8 @@ class UnscentedKalmanFilter {
   [[nodiscard]] bool is_configured() const noexcept { return configured_; }
 
  private:
+  using Base::p_, Base::q_, Base::r_, Base::x_;
+
   /// Sigma points of (x̂, P): from the factor kept when P was accepted, else through
   /// `detail::robust_cholesky` (which may regularize).
   [[nodiscard]] EstimationStatus draw_sigma_points() noexcept {
@@ -284,16 +258,8 @@ class UnscentedKalmanFilter {
   SigmaPoints<Nx, Scalar> sigma_{};
   Matrix<Nx, 2 * Nx + 1, Scalar> propagated_ = Matrix<Nx, 2 * Nx + 1, Scalar>::Zero();
   Matrix<Ny, 2 * Nx + 1, Scalar> measured_ = Matrix<Ny, 2 * Nx + 1, Scalar>::Zero();
-  StateCovariance q_ = StateCovariance::Zero();
-  OutputCovariance r_ = OutputCovariance::Identity();
-  StateVector x_ = StateVector::Zero();
-  StateCovariance p_ = StateCovariance::Identity();
   StateCovariance p_factor_ = StateCovariance::Identity();  // Cholesky factor of p_ (if valid)
   bool p_factor_valid_ = true;                              // p_ = I: its factor is I
-  OutputVector innovation_ = OutputVector::Zero();
-  OutputCovariance s_ = OutputCovariance::Identity();
-  GainMatrix gain_ = GainMatrix::Zero();
-  Scalar nis_ = Scalar(0);
   bool configured_ = false;
 };
 
