@@ -36,15 +36,11 @@ class AdaptiveMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   using Base = CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc>;
 
  public:
-  using Base::Base;                     ///< default or given QP settings; not configured
-  using typename Base::InputMatrix;     ///< B, Nx×Nu
-  using typename Base::InputVector;     ///< u, Nu
-  using typename Base::Model;           ///< the discrete model of configure (eq. 4–5)
-  using typename Base::OutputSequence;  ///< Y_d and the predicted outputs, Ny·P
-  using typename Base::Result;          ///< what a step returns
-  using typename Base::StateMatrix;     ///< A, Nx×Nx
-  using typename Base::StateVector;     ///< x, Nx
-  using typename Base::Tuning;          ///< MpcTuning, or SoftLimitedMpcTuning when Pc > 0
+  using Base::Base;  ///< default or given QP settings; not configured
+  // The engine's types of the signatures below (documented on CondensedMpc).
+  using typename Base::InputMatrix, typename Base::InputVector, typename Base::Model,
+      typename Base::OutputSequence, typename Base::Result, typename Base::StateMatrix,
+      typename Base::StateVector, typename Base::Tuning;
 
   /// Validates the tuning and builds the prediction and H for the nominal model (θ = 0).
   /// @param model  nominal model of eq. 4–5; its C and D are used by every step (eq. 9)

@@ -29,16 +29,11 @@ class AdaptiveOffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, 
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
   using Base::Base;                            ///< default or given QP settings; not configured
-  using typename Base::DisturbanceMatrix;      ///< E, Nx×Nd
-  using typename Base::DisturbanceVector;      ///< d, Nd
-  using typename Base::InputMatrix;            ///< B, Nx×Nu
-  using typename Base::InputVector;            ///< u, Nu
-  using typename Base::Model;                  ///< the discrete model of configure (eq. 4–5)
-  using typename Base::OutputSequence;         ///< Y_d and the predicted outputs, Ny·P
-  using typename Base::Result;                 ///< what a step returns
-  using typename Base::StateMatrix;            ///< A, Nx×Nx
-  using typename Base::StateVector;            ///< x, Nx
-  using typename Base::Tuning;                 ///< MpcTuning, or SoftLimitedMpcTuning when Pc > 0
+  // The engine's types of the signatures below (documented on CondensedMpc).
+  using typename Base::DisturbanceMatrix, typename Base::DisturbanceVector,
+      typename Base::InputMatrix, typename Base::InputVector, typename Base::Model,
+      typename Base::OutputSequence, typename Base::Result, typename Base::StateMatrix,
+      typename Base::StateVector, typename Base::Tuning;
 
   /// Validates the tuning and builds the prediction (with Ξ) and H for the nominal model.
   /// @param model  nominal model; its C and D are used by every step

@@ -29,13 +29,10 @@ class LinearMpc : public CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc> {
   using Base = CondensedMpc<Nx, Nu, Ny, 0, P, M, Scalar, Pc>;
 
  public:
-  using Base::Base;                     ///< default or given QP settings; not configured
-  using typename Base::InputVector;     ///< u, Nu
-  using typename Base::Model;           ///< the discrete model of configure (eq. 4–5)
-  using typename Base::OutputSequence;  ///< Y_d and the predicted outputs, Ny·P
-  using typename Base::Result;          ///< what a step returns
-  using typename Base::StateVector;     ///< x, Nx
-  using typename Base::Tuning;          ///< MpcTuning, or SoftLimitedMpcTuning when Pc > 0
+  using Base::Base;  ///< default or given QP settings; not configured
+  // The engine's types of the signatures below (documented on CondensedMpc).
+  using typename Base::InputVector, typename Base::Model, typename Base::OutputSequence,
+      typename Base::Result, typename Base::StateVector, typename Base::Tuning;
 
   /// Validates the tuning, builds the prediction matrices and H, and factorizes H.
   /// @param model  discrete model of eq. 4–5 (dt is not used)

@@ -31,14 +31,10 @@ class OffsetFreeMpc : public CondensedMpc<Nx, Nu, Ny, Nd, P, M, Scalar, Pc> {
  public:
   static constexpr int num_disturbances = Nd;  ///< Nd, the length of \f$\hat d\f$
   using Base::Base;                            ///< default or given QP settings; not configured
-  using typename Base::DisturbanceMatrix;      ///< E, Nx×Nd
-  using typename Base::DisturbanceVector;      ///< d, Nd
-  using typename Base::InputVector;            ///< u, Nu
-  using typename Base::Model;                  ///< the discrete model of configure (eq. 4–5)
-  using typename Base::OutputSequence;         ///< Y_d and the predicted outputs, Ny·P
-  using typename Base::Result;                 ///< what a step returns
-  using typename Base::StateVector;            ///< x, Nx
-  using typename Base::Tuning;                 ///< MpcTuning, or SoftLimitedMpcTuning when Pc > 0
+  // The engine's types of the signatures below (documented on CondensedMpc).
+  using typename Base::DisturbanceMatrix, typename Base::DisturbanceVector,
+      typename Base::InputVector, typename Base::Model, typename Base::OutputSequence,
+      typename Base::Result, typename Base::StateVector, typename Base::Tuning;
 
   /// Validates the tuning, builds Ψ, Γ, Θ, Ξ and H, and factorizes H.
   /// @param model  discrete model of eq. 13–14 without the disturbance term
