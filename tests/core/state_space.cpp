@@ -1,0 +1,42 @@
+#include <ampc/core/state_space.hpp>
+
+#include <ampc_test_support.hpp>
+
+// The models keep their matrices in a shared base (StateSpaceMatrices); they must stay
+// aggregates initialized in the order A, B, C, D (then dt), with the defaults A = 0 (continuous)
+// and A = I (discrete).
+TEST_CASE("state-space models: aggregate initialization and defaults") {
+  ampc::Matrix<2, 2> A;
+  A << 0.0, 1.0, -2.0, -0.5;
+  const ampc::Matrix<2, 1> B(0.0, 1.0);
+  const ampc::Matrix<1, 2> C(1.0, 0.0);
+  const ampc::Matrix<1, 1> D = ampc::Matrix<1, 1>::Constant(0.25);
+
+  const ampc::StateSpace<2, 1, 1> continuous{A, B, C, D};
+  CHECK(continuous.A == A);
+  CHECK(continuous.B == B);
+  CHECK(continuous.C == C);
+  CHECK(continuous.D == D);
+  // clang's -Wmissing-braces asks for the base's braces; {A, B, C, D, 0.01} compiles too.
+  const ampc::DiscreteStateSpace<2, 1, 1> discrete{{A, B, C, D}, 0.01};
+  CHECK(discrete.A == A);
+  CHECK(discrete.D == D);
+  CHECK(discrete.dt == 0.01);
+
+  const ampc::StateSpace<2, 1, 1> zero;
+  const ampc::DiscreteStateSpace<2, 1, 1> held;
+  CHECK(zero.A.isZero(0));
+  CHECK(held.A.isIdentity(0));
+  CHECK(held.dt == 1.0);
+
+  const ampc::Vector<2> x(1.0, 2.0);
+  const ampc::Vector<1> u(4.0);
+  CHECK(continuous.derivative(x, u) == A * x + B * u);
+  CHECK(discrete.next_state(x, u) == A * x + B * u);
+  CHECK(discrete.output(x, u) == C * x + D * u);
+  CHECK(continuous.is_finite());
+  CHECK(discrete.is_in_numeric_domain());
+  static_assert(ampc::StateSpace<3, 2, 1>::num_inputs == 2);
+  static_assert(std::is_same_v<ampc::DiscreteStateSpace<3, 2, 1, float>::StateVector,
+                               ampc::Vector<3, float>>);
+}
