@@ -17,7 +17,9 @@ endif()
 function(ampc_add_fuzz_executable target source)
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE ampc::fuzzy ampc_warnings)
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # tests/support: the allocation count the fuzz targets share with the tests.
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                               ${PROJECT_SOURCE_DIR}/tests/support)
 endfunction()
 
 foreach(source IN LISTS AMPC_FUZZ_SOURCES)

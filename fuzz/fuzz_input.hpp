@@ -10,6 +10,7 @@
 //   search spends its time where the contract is tight, not at the input checks.
 
 #include <ampc/core/numeric_domain.hpp>
+#include <ampc/core/types.hpp>
 
 #include <cmath>
 #include <cstddef>
@@ -112,5 +113,18 @@ class FuzzInput {
   std::size_t size_;
   bool hostile_;
 };
+
+/// A covariance for the estimators: usually M Mᵀ (+ δI), sometimes raw entries (asymmetric,
+/// indefinite, special).
+template <int N>
+[[nodiscard]] Matrix<N, N> covariance(FuzzInput& in, double scale) {
+  Matrix<N, N> m;
+  if (in.choice(4) == 0) {
+    for (int i = 0; i < N * N; ++i) m(i) = in.value(scale);
+    return m;
+  }
+  for (int i = 0; i < N * N; ++i) m(i) = in.number(scale);
+  return m * m.transpose() + std::abs(in.number(0.1)) * Matrix<N, N>::Identity();
+}
 
 }  // namespace ampc::fuzz

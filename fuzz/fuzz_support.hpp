@@ -1,11 +1,14 @@
 #pragma once
 // Contract checks shared by the fuzz targets: an abort-on-failure `require`, and a heap
-// allocation counter built on the sanitizer allocator's malloc/free hooks. The hooks see every
-// allocation of the process (operator new and Eigen's std::malloc alike), which a replacement
-// operator new alone would miss. The count is per thread: libFuzzer's own threads (the RSS
-// monitor wakes every second and allocates) must not be blamed on the code under test.
+// allocation counter fed by the sanitizer allocator's malloc/free hooks (the count and its scope
+// are the tests', tests/support/allocation_scope.hpp). The hooks see every allocation of the
+// process (operator new and Eigen's std::malloc alike), which a replacement operator new alone
+// would miss. The count is per thread: libFuzzer's own threads (the RSS monitor wakes every
+// second and allocates) must not be blamed on the code under test.
 
 #include <ampc/core/numeric_domain.hpp>
+
+#include <allocation_scope.hpp>
 
 #include <sanitizer/allocator_interface.h>
 #include <Eigen/Core>
@@ -18,11 +21,13 @@
 
 namespace ampc::fuzz {
 
-inline thread_local long heap_allocations = 0;
+/// Counts the heap allocations the calling thread makes while it is alive (the hooks below feed
+/// its count).
+using test::AllocationScope;
 
 namespace detail {
 inline void count_malloc(const volatile void*, std::size_t) {
-  ++heap_allocations;
+  ++test::heap_allocations;
 }
 inline void ignore_free(const volatile void*) {}
 // Installed before LLVMFuzzerTestOneInput first runs (static initialization of the target).
@@ -36,16 +41,6 @@ inline void require(bool condition, const char* what) {
   std::fprintf(stderr, "contract violated: %s\n", what);
   std::abort();
 }
-
-/// Counts the heap allocations the calling thread makes while it is alive.
-class AllocationScope {
- public:
-  AllocationScope() noexcept : start_(heap_allocations) {}
-  [[nodiscard]] long count() const noexcept { return heap_allocations - start_; }
-
- private:
-  long start_;
-};
 
 /// True when @p name is a real enumerator name (every to_string returns "Unknown" otherwise).
 [[nodiscard]] inline bool is_named(const char* name) noexcept {

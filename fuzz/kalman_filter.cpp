@@ -12,7 +12,6 @@
 #include <fuzz_input.hpp>
 #include <fuzz_support.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -25,18 +24,6 @@ using ampc::fuzz::require;
 
 constexpr int Nx = 3, Nu = 1, Ny = 2;
 using Filter = ampc::KalmanFilter<Nx, Nu, Ny>;
-
-/// A covariance: usually M Mᵀ (+ δI), sometimes raw entries (asymmetric, indefinite, special).
-template <int N>
-ampc::Matrix<N, N> covariance(FuzzInput& in, double scale) {
-  ampc::Matrix<N, N> m;
-  if (in.choice(4) == 0) {
-    for (int i = 0; i < N * N; ++i) m(i) = in.value(scale);
-    return m;
-  }
-  for (int i = 0; i < N * N; ++i) m(i) = in.number(scale);
-  return m * m.transpose() + std::abs(in.number(0.1)) * ampc::Matrix<N, N>::Identity();
-}
 
 template <int R, int C>
 void fill(FuzzInput& in, ampc::Matrix<R, C>& m, double scale) {
@@ -53,8 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fill(in, model.C, 1.0);
   if (in.choice(2) == 0) fill(in, model.D, 1.0);
   model.dt = in.choice(8) == 0 ? in.value(0.1) : 0.01;
-  const ampc::Matrix<Nx, Nx> Q = covariance<Nx>(in, 0.3);
-  const ampc::Matrix<Ny, Ny> R = covariance<Ny>(in, 0.3);
+  const ampc::Matrix<Nx, Nx> Q = ampc::fuzz::covariance<Nx>(in, 0.3);
+  const ampc::Matrix<Ny, Ny> R = ampc::fuzz::covariance<Ny>(in, 0.3);
 
   if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr) {
     const Eigen::IOFormat full(Eigen::FullPrecision);
@@ -78,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           "configure failure leaves the filter unconfigured");
   ampc::Vector<Nx> x0;
   for (int i = 0; i < Nx; ++i) x0(i) = in.value();
-  const ampc::Matrix<Nx, Nx> P0 = covariance<Nx>(in, 1.0);
+  const ampc::Matrix<Nx, Nx> P0 = ampc::fuzz::covariance<Nx>(in, 1.0);
   const EstimationStatus reset = filter.reset(x0, P0);
   require(ampc::fuzz::is_named(to_string(reset)), "reset status named");
   if (x0.allFinite() && P0.allFinite() && ampc::fuzz::any_outside_domain(x0, P0)) {
@@ -109,30 +96,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                              : "step",
                    u(0), y(0), y(1));
     }
-    Filter on_failure = filter;
-    // A failed step keeps a successful prediction, unless y is outside the domain (rejected
-    // before the prediction).
-    const bool y_outside = ampc::fuzz::outside_domain(y);
-    if (op == 2 && !(filter.is_configured() && y_outside)) (void)on_failure.predict(u);
-    const EstimationStatus status = ampc::fuzz::checked_call(filter, on_failure, [&](Filter& f) {
-      if (op == 0) return f.predict(u);
-      if (op == 1) return f.update(y, u);
-      return f.step(y, u);
-    });
-    if (!filter.is_configured()) {
-      require(status == EstimationStatus::NotConfigured, "unconfigured filter refuses");
-    } else if ((op == 2 && y_outside) ||
-               (u.allFinite() && (op == 0 || y.allFinite()) &&
-                (ampc::fuzz::outside_domain(u) || (op != 0 && y_outside)))) {
-      require(status == EstimationStatus::InvalidInput, "a call outside the domain");
-    }
-    if (op != 0 && status == EstimationStatus::Success) {  // update, or step (its update)
-      // NIS may overflow to +Inf for an absurd measurement that the state still absorbs finitely
-      // (reported, see docs/robustness.md); it is never NaN or negative.
-      if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr)
-        std::fprintf(stderr, "NIS %g\n", filter.nis());
-      require(!std::isnan(filter.nis()) && filter.nis() >= 0, "NIS not NaN, non-negative");
-    }
+    const EstimationStatus status = ampc::fuzz::checked_cycle_call(filter, op, u, y);
+    // A successful update, or step (whose update succeeded): its NIS.
+    if (op != 0 && status == EstimationStatus::Success) ampc::fuzz::check_nis(filter);
   }
   return 0;
 }

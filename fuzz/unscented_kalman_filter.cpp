@@ -56,17 +56,6 @@ struct Measurement {
 
 using Filter = ampc::UnscentedKalmanFilter<Nx, Nu, Ny, Process, Measurement>;
 
-template <int N>
-ampc::Matrix<N, N> covariance(FuzzInput& in, double scale) {
-  ampc::Matrix<N, N> m;
-  if (in.choice(4) == 0) {
-    for (int i = 0; i < N * N; ++i) m(i) = in.value(scale);
-    return m;
-  }
-  for (int i = 0; i < N * N; ++i) m(i) = in.number(scale);
-  return m * m.transpose() + std::abs(in.number(0.1)) * ampc::Matrix<N, N>::Identity();
-}
-
 /// Projects the filter's estimate (or a byte-built one) onto byte-built constraints and writes
 /// it back (the constrained-estimation step after an update).
 void check_projection(FuzzInput& in, Filter& filter) {
@@ -96,7 +85,7 @@ void check_projection(FuzzInput& in, Filter& filter) {
   ampc::Matrix<Nx, Nx> P = filter.covariance();
   if (in.choice(2) == 1) {
     for (int i = 0; i < Nx; ++i) z(i) = in.value(3.0);
-    P = covariance<Nx>(in, 1.0);
+    P = ampc::fuzz::covariance<Nx>(in, 1.0);
   }
   ampc::fuzz::AllocationScope allocations;
   const EstimationStatus status = projection.project(z, P);
@@ -175,8 +164,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     parameters.beta = in.value(3.0);
     parameters.kappa = in.value(3.0);
   }
-  const ampc::Matrix<Nx, Nx> Q = covariance<Nx>(in, 0.1);
-  const ampc::Matrix<Ny, Ny> R = covariance<Ny>(in, 0.1);
+  const ampc::Matrix<Nx, Nx> Q = ampc::fuzz::covariance<Nx>(in, 0.1);
+  const ampc::Matrix<Ny, Ny> R = ampc::fuzz::covariance<Ny>(in, 0.1);
   const EstimationStatus configured = filter.configure(Q, R, parameters);
   require(ampc::fuzz::is_named(to_string(configured)), "configure status named");
   if (Q.allFinite() && R.allFinite() &&
@@ -187,7 +176,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           "configure failure leaves the filter unconfigured");
   State x0;
   for (int i = 0; i < Nx; ++i) x0(i) = in.value(3.0);
-  const ampc::Matrix<Nx, Nx> P0 = covariance<Nx>(in, 1.0);
+  const ampc::Matrix<Nx, Nx> P0 = ampc::fuzz::covariance<Nx>(in, 1.0);
   const EstimationStatus reset = filter.reset(x0, P0);
   require(ampc::fuzz::is_named(to_string(reset)), "reset status named");
   if (x0.allFinite() && P0.allFinite() && ampc::fuzz::any_outside_domain(x0, P0)) {
@@ -200,30 +189,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     u(0) = in.value();
     for (int i = 0; i < Ny; ++i) y(i) = in.value(1.0);
     const unsigned op = in.choice(3);
-    Filter on_failure = filter;
-    // A failed step keeps a successful prediction, unless y is outside the domain (rejected
-    // before the prediction).
-    const bool y_outside = ampc::fuzz::outside_domain(y);
-    if (op == 2 && !(filter.is_configured() && y_outside)) (void)on_failure.predict(u);
-    const EstimationStatus status = ampc::fuzz::checked_call(filter, on_failure, [&](Filter& ukf) {
-      if (op == 0) return ukf.predict(u);
-      if (op == 1) return ukf.update(y, u);
-      return ukf.step(y, u);
-    });
-    if (!filter.is_configured()) {
-      require(status == EstimationStatus::NotConfigured, "unconfigured filter refuses");
-    } else if ((op == 2 && y_outside) ||
-               (u.allFinite() && (op == 0 || y.allFinite()) &&
-                (ampc::fuzz::outside_domain(u) || (op != 0 && y_outside)))) {
-      require(status == EstimationStatus::InvalidInput, "a call outside the domain");
-    }
-    if (op == 1 && ampc::succeeded(status)) {
-      // NIS may overflow to +Inf for an absurd measurement that the state still absorbs finitely
-      // (reported, see docs/robustness.md); it is never NaN or negative.
-      if (std::getenv("AMPC_FUZZ_VERBOSE") != nullptr)
-        std::fprintf(stderr, "NIS %g\n", filter.nis());
-      require(!std::isnan(filter.nis()) && filter.nis() >= 0, "NIS not NaN, non-negative");
-    }
+    const EstimationStatus status = ampc::fuzz::checked_cycle_call(filter, op, u, y);
+    if (op == 1 && ampc::succeeded(status)) ampc::fuzz::check_nis(filter);
   }
   check_projection(in, filter);
   return 0;

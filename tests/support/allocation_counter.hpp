@@ -1,28 +1,14 @@
 #pragma once
-// A global operator new/delete replacement that counts heap allocations, so tests can prove
-// that a hot-path call allocates nothing. Include it in exactly one .cpp per test executable
-// (the replacement functions must be defined once) via AMPC_DEFINE_ALLOCATION_COUNTER.
+// A global operator new/delete replacement that counts heap allocations (into
+// allocation_scope.hpp's counter), so tests can prove that a hot-path call allocates nothing.
+// Include it in exactly one .cpp per test executable (the replacement functions must be defined
+// once) via AMPC_DEFINE_ALLOCATION_COUNTER.
+
+#include <allocation_scope.hpp>
 
 #include <cstddef>
 #include <cstdlib>
 #include <new>
-
-namespace ampc::test {
-
-/// Allocations per thread, so that another thread's work is not blamed on the code under test.
-inline thread_local long heap_allocations = 0;
-
-/// Counts the heap allocations the calling thread makes while it is alive.
-class AllocationScope {
- public:
-  AllocationScope() noexcept : start_(heap_allocations) {}
-  [[nodiscard]] long count() const noexcept { return heap_allocations - start_; }
-
- private:
-  long start_;
-};
-
-}  // namespace ampc::test
 
 #define AMPC_DEFINE_ALLOCATION_COUNTER                                      \
   void* operator new(std::size_t size) {                                    \
