@@ -235,17 +235,25 @@ template <typename T, typename Scalar>
   return m;
 }
 
+/// What the four controllers below share: whether their estimator and MPC accepted the setup.
+class OuterControllerSetup {
+ public:
+  /// True when the filter and the MPC accepted their setup.
+  [[nodiscard]] bool ok() const noexcept { return ok_; }
+
+ protected:
+  bool ok_ = false;  ///< set by the controller's constructor
+};
+
 /// `mpc`: the nominal MPC of eq. 6–7 with a Kalman filter on the canonical states.
 template <typename ScalarT = double>
-class BasicNominalController {
+class BasicNominalController : public OuterControllerSetup {
  public:
   using Scalar = ScalarT;  ///< the type the filter and the MPC compute in
 
   /// @param model the discrete prediction model of eq. 4–5, @param settings tuning
   BasicNominalController(const DiscreteModel<Scalar>& model, const ControllerSettings& settings);
 
-  /// True when the filter and the MPC accepted their setup.
-  [[nodiscard]] bool ok() const noexcept { return ok_; }
   /// The state estimator (to inspect its estimate and covariance).
   [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
@@ -256,14 +264,13 @@ class BasicNominalController {
  private:
   ampc::KalmanFilter<4, 2, 2, Scalar> filter_;
   BasicNominalMpc<Scalar> mpc_;
-  bool ok_ = false;
 };
 
 /// `adaptive`: eq. 8–12. A UKF on [x; θ] estimates the six parameters of eq. 10, θ̂ is
 /// projected onto `parameter_constraints`, and the MPC rebuilds its prediction (H(θ̂), F(θ̂))
 /// from A(θ̂), B(θ̂) every sample unless its validity policy rejects the model.
 template <typename ScalarT = double>
-class BasicAdaptiveController {
+class BasicAdaptiveController : public OuterControllerSetup {
  public:
   using Scalar = ScalarT;  ///< the type the filter and the MPC compute in
 
@@ -276,8 +283,6 @@ class BasicAdaptiveController {
   /// @param model the discrete prediction model of eq. 4–5, @param settings tuning
   BasicAdaptiveController(const DiscreteModel<Scalar>& model, const ControllerSettings& settings);
 
-  /// True when the filter and the MPC accepted their setup.
-  [[nodiscard]] bool ok() const noexcept { return ok_; }
   /// The state estimator (to inspect its estimate and covariance).
   [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
@@ -292,14 +297,13 @@ class BasicAdaptiveController {
   ampc::EstimateProjection<10, 8, Scalar> projection_;
   BasicAdaptiveMpc<Scalar> mpc_;
   bool constrained_ = true;
-  bool ok_ = false;
 };
 
 /// `dr`: eq. 13–17. A Kalman filter on [x; d] with d entering like the input (E = B, an input
 /// disturbance: it lumps the pulse force, friction and model errors into cart-position
 /// offsets, which the two outputs make observable), and the MPC predicting with d̂.
 template <typename ScalarT = double>
-class BasicDisturbanceRejectionController {
+class BasicDisturbanceRejectionController : public OuterControllerSetup {
  public:
   using Scalar = ScalarT;  ///< the type the filter and the MPC compute in
 
@@ -307,8 +311,6 @@ class BasicDisturbanceRejectionController {
   BasicDisturbanceRejectionController(const DiscreteModel<Scalar>& model,
                                       const ControllerSettings& settings);
 
-  /// True when the filter and the MPC accepted their setup.
-  [[nodiscard]] bool ok() const noexcept { return ok_; }
   /// The state estimator (to inspect its estimate and covariance).
   [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
@@ -319,14 +321,13 @@ class BasicDisturbanceRejectionController {
  private:
   ampc::KalmanFilter<6, 2, 2, Scalar> filter_;
   BasicOffsetFreeMpc<Scalar> mpc_;
-  bool ok_ = false;
 };
 
 /// `adaptive-dr`: eq. 8–17 combined. A UKF on the joint model [x; d; θ]
 /// (`ampc::with_disturbance(parameter model, E = B)`) explains a force by d̂ and a model error
 /// by θ̂ (projected like `adaptive`'s), and the joint MPC predicts with A(θ̂), B(θ̂) and d̂.
 template <typename ScalarT = double>
-class BasicAdaptiveDisturbanceRejectionController {
+class BasicAdaptiveDisturbanceRejectionController : public OuterControllerSetup {
  public:
   using Scalar = ScalarT;  ///< the type the filter and the MPC compute in
 
@@ -340,8 +341,6 @@ class BasicAdaptiveDisturbanceRejectionController {
   BasicAdaptiveDisturbanceRejectionController(const DiscreteModel<Scalar>& model,
                                               const ControllerSettings& settings);
 
-  /// True when the filter and the MPC accepted their setup.
-  [[nodiscard]] bool ok() const noexcept { return ok_; }
   /// The state estimator (to inspect its estimate and covariance).
   [[nodiscard]] const auto& filter() const noexcept { return filter_; }
 
@@ -355,7 +354,6 @@ class BasicAdaptiveDisturbanceRejectionController {
   ampc::EstimateProjection<12, 8, Scalar> projection_;
   BasicAdaptiveOffsetFreeMpc<Scalar> mpc_;
   bool constrained_ = true;
-  bool ok_ = false;
 };
 
 /// The host programs' controllers: double.
