@@ -2,9 +2,8 @@
 
 #include <ampc_test_support.hpp>
 
-// The models keep their matrices in a shared base (StateSpaceMatrices); they must stay
-// aggregates initialized in the order A, B, C, D (then dt), with the defaults A = 0 (continuous)
-// and A = I (discrete).
+// The models are flat aggregates: initialized in the order A, B, C, D (then dt), also with
+// designated initializers, with the defaults A = 0 (continuous) and A = I (discrete).
 TEST_CASE("state-space models: aggregate initialization and defaults") {
   ampc::Matrix<2, 2> A;
   A << 0.0, 1.0, -2.0, -0.5;
@@ -17,11 +16,15 @@ TEST_CASE("state-space models: aggregate initialization and defaults") {
   CHECK(continuous.B == B);
   CHECK(continuous.C == C);
   CHECK(continuous.D == D);
-  // clang's -Wmissing-braces asks for the base's braces; {A, B, C, D, 0.01} compiles too.
-  const ampc::DiscreteStateSpace<2, 1, 1> discrete{{A, B, C, D}, 0.01};
+  const ampc::DiscreteStateSpace<2, 1, 1> discrete{A, B, C, D, 0.01};
   CHECK(discrete.A == A);
   CHECK(discrete.D == D);
   CHECK(discrete.dt == 0.01);
+
+  const ampc::DiscreteStateSpace<2, 1, 1> designated{.A = A, .B = B, .C = C, .dt = 0.5};
+  CHECK(designated.B == B);
+  CHECK(designated.D.isZero(0));
+  CHECK(designated.dt == 0.5);
 
   const ampc::StateSpace<2, 1, 1> zero;
   const ampc::DiscreteStateSpace<2, 1, 1> held;
