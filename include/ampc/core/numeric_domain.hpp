@@ -83,21 +83,36 @@ struct NumericDomain {
   /// magnitude in [m, M]; NaN, ±∞ and zeros pass (see the class). One vectorized OR reduction.
   template <typename Derived>
   [[nodiscard]] static bool contains(const Eigen::DenseBase<Derived>& m) noexcept {
+    Bits non_finite = 0;
+    Bits outside_domain = 0;
+    scan(m, non_finite, outside_domain);
+    return outside_domain == 0;
+  }
+
+  /// ORs into @p non_finite and @p outside_domain, in one pass over @p m, whether an entry is
+  /// NaN or ±∞ (b ≥ the bits of ∞) and whether a finite one is outside [m, M] (@ref outside):
+  /// the entry check of a hot path that reports both (see @ref check_entries) reads its data
+  /// once, not once for finiteness and once for the domain.
+  template <typename Derived>
+  static void scan(const Eigen::DenseBase<Derived>& m, Bits& non_finite,
+                   Bits& outside_domain) noexcept {
     static_assert(std::is_same_v<typename Derived::Scalar, Scalar>,
                   "NumericDomain: the matrix must hold the domain's Scalar");
     const Derived& d = m.derived();
-    Bits any = 0;
+    const auto visit = [&](Scalar x) {
+      non_finite |= Bits((std::bit_cast<Bits>(x) & magnitude_mask) >= infinity_bits);
+      outside_domain |= outside(x);
+    };
     if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<Derived>, Derived>) {
       // One flat loop over the storage: the compilers vectorize it, not the unrolled
       // coefficient accessors of a fixed-size matrix (10× slower for 20×20).
       const Scalar* data = d.data();
-      for (Eigen::Index i = 0; i < d.size(); ++i) any |= outside(data[i]);
+      for (Eigen::Index i = 0; i < d.size(); ++i) visit(data[i]);
     } else {
       for (Eigen::Index j = 0; j < d.cols(); ++j) {
-        for (Eigen::Index i = 0; i < d.rows(); ++i) any |= outside(d.coeff(i, j));
+        for (Eigen::Index i = 0; i < d.rows(); ++i) visit(d.coeff(i, j));
       }
     }
-    return any == 0;
   }
 
   /// The scalar form of @ref contains.
@@ -110,11 +125,36 @@ struct NumericDomain {
   static constexpr Bits infinity_bits = std::bit_cast<Bits>(limits::infinity());
 };
 
-/// True when every finite nonzero coefficient of @p m lies in the numeric domain of its scalar
-/// type (`NumericDomain<Scalar>::contains`).
-template <typename Derived>
-[[nodiscard]] bool in_numeric_domain(const Eigen::DenseBase<Derived>& m) noexcept {
-  return NumericDomain<typename Derived::Scalar>::contains(m);
+/// True when every finite nonzero coefficient of @p m (matrices of one Scalar) lies in the
+/// numeric domain of its scalar type (`NumericDomain<Scalar>::contains`): one reduction over all.
+template <typename... Derived>
+[[nodiscard]] bool in_numeric_domain(const Eigen::DenseBase<Derived>&... m) noexcept {
+  using Domain = NumericDomain<std::common_type_t<typename Derived::Scalar...>>;
+  typename Domain::Bits non_finite = 0;
+  typename Domain::Bits outside_domain = 0;
+  (Domain::scan(m, non_finite, outside_domain), ...);
+  return outside_domain == 0;
+}
+
+/// What a check of input entries found, in the precedence the modules report it: a NaN or ±∞
+/// entry first (their `NonFiniteInput`), then a finite one outside the numeric domain
+/// (`InvalidInput`).
+enum class EntryCheck {
+  Valid,      ///< every entry finite and in the domain
+  NonFinite,  ///< some entry NaN or ±∞
+  Outside,    ///< every entry finite, some outside the domain
+};
+
+/// The @ref EntryCheck of all of @p m (matrices of one Scalar), each read once.
+template <typename... Derived>
+[[nodiscard]] EntryCheck check_entries(const Eigen::DenseBase<Derived>&... m) noexcept {
+  using Scalar = std::common_type_t<typename Derived::Scalar...>;
+  using Domain = NumericDomain<Scalar>;
+  typename Domain::Bits non_finite = 0;
+  typename Domain::Bits outside_domain = 0;
+  (Domain::scan(m, non_finite, outside_domain), ...);
+  if (non_finite != 0) return EntryCheck::NonFinite;
+  return outside_domain != 0 ? EntryCheck::Outside : EntryCheck::Valid;
 }
 
 /// @p m with its subnormal coefficients set to zero, for values the loop computes itself (tiny

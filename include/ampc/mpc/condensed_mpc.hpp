@@ -149,7 +149,9 @@ class CondensedMpc {
   [[nodiscard]] const Result& step(const StateVector& x, const DisturbanceVector& d,
                                    const OutputSequence& y_ref,
                                    const InputVector& u_applied) noexcept {
-    return checked_step(x, d, y_ref, u_applied, /*refactorize=*/false);
+    if (!configured_) return fail(MpcStatus::NotConfigured, x, d, u_applied);
+    return checked_step(check_entries(x, d, y_ref, u_applied), x, d, y_ref, u_applied,
+                        /*refactorize=*/false);
   }
 
   /// One step of the adaptive MPC (eq. 8–10) with the model (A, B) of this sample, from the
@@ -174,13 +176,13 @@ class CondensedMpc {
     const ModelCheck check = validity_.check(A, B, nominal_A_, nominal_B_, radius_bound_);
     result_.model_check = check;
     if (check == ModelCheck::NonFinite) return fail(MpcStatus::InvalidModel, x, d, u_applied);
-    if (!in_numeric_domain(A) || !in_numeric_domain(B) ||
-        !arguments_in_domain(x, d, y_ref, u_applied)) {
+    const EntryCheck arguments = check_entries(x, d, y_ref, u_applied);
+    if (!in_numeric_domain(A, B) || arguments == EntryCheck::Outside) {
       return fail(MpcStatus::InvalidInput, x, d, u_applied);
     }
     if (check != ModelCheck::Accepted) {
       ++rejected_models_;
-      return checked_step(x, d, y_ref, u_applied, /*refactorize=*/false);
+      return checked_step(arguments, x, d, y_ref, u_applied, /*refactorize=*/false);
     }
     if (rebuild(A, B) != MpcStatus::Success) {
       // An overflowing prediction (finite A, B; possible with the policy disabled): restore the
@@ -192,7 +194,7 @@ class CondensedMpc {
     }
     accepted_A_ = A;
     accepted_B_ = B;
-    return checked_step(x, d, y_ref, u_applied, /*refactorize=*/true);
+    return checked_step(arguments, x, d, y_ref, u_applied, /*refactorize=*/true);
   }
 
   /// The reference preview that holds @p y over the whole output window (P·Ny).
@@ -265,14 +267,6 @@ class CondensedMpc {
     return in_domain;
   }
 
-  /// The per-step arguments in the numeric domain (after their finiteness check).
-  [[nodiscard]] static bool arguments_in_domain(const StateVector& x, const DisturbanceVector& d,
-                                                const OutputSequence& y_ref,
-                                                const InputVector& u_prev) noexcept {
-    return in_numeric_domain(x) && in_numeric_domain(d) && in_numeric_domain(y_ref) &&
-           in_numeric_domain(u_prev);
-  }
-
   void set_constant_problem_parts() noexcept {
     const InputLimits<Nu, Scalar>& limits = tuning_.input_limits;
     problem_ = Problem{};
@@ -322,15 +316,13 @@ class CondensedMpc {
                                                                    : MpcStatus::InvalidModel;
   }
 
-  [[nodiscard]] const Result& checked_step(const StateVector& x, const DisturbanceVector& d,
-                                           const OutputSequence& y_ref, const InputVector& u_prev,
-                                           bool refactorize) noexcept {
-    if (!configured_) return fail(MpcStatus::NotConfigured, x, d, u_prev);
-    if (!(all_finite(x) && all_finite(d) && all_finite(y_ref) && all_finite(u_prev))) {
-      return fail(MpcStatus::NonFiniteInput, x, d, u_prev);
-    }
-    if (!arguments_in_domain(x, d, y_ref, u_prev))
-      return fail(MpcStatus::InvalidInput, x, d, u_prev);
+  /// The step of a configured controller whose arguments' entries were checked (@p arguments:
+  /// `check_entries(x, d, y_ref, u_prev)`, one pass over them).
+  [[nodiscard]] const Result& checked_step(EntryCheck arguments, const StateVector& x,
+                                           const DisturbanceVector& d, const OutputSequence& y_ref,
+                                           const InputVector& u_prev, bool refactorize) noexcept {
+    if (arguments == EntryCheck::NonFinite) return fail(MpcStatus::NonFiniteInput, x, d, u_prev);
+    if (arguments == EntryCheck::Outside) return fail(MpcStatus::InvalidInput, x, d, u_prev);
     // Gradient Θᵀ Q̄ (Y_free − Y_d) = Fᵀ [x; Y_d; u_{k-1}; d] (eq. 7 / 15); Y_free is kept and
     // becomes the predicted output once Θ ΔU is added.
     OutputSequence& y = result_.predicted_outputs;

@@ -301,8 +301,7 @@ class ActiveSetSolver {
   /// whatever the size of the finite data (an overflow of x0, A x0 or the objective is
   /// NumericalIssue).
   [[nodiscard]] static bool in_domain(const Vectors& p) noexcept {
-    return in_numeric_domain(p.g) && in_numeric_domain(p.lb) && in_numeric_domain(p.ub) &&
-           in_numeric_domain(p.lbA) && in_numeric_domain(p.ubA);
+    return in_numeric_domain(p.g, p.lb, p.ub, p.lbA, p.ubA);
   }
 
   /// Validates H and computes its Cholesky factor; \f$L^{-T}\f$ and \f$H^{-1}\f$ are marked as not
