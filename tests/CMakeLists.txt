@@ -5,6 +5,7 @@ target_link_libraries(ampc_doctest_main PUBLIC doctest::doctest ampc::ampc)
 # Test sources to leave out (a regex on their paths), e.g. the sanitizer preset skips the pure
 # dense-algebra cross-checks whose code paths the other suites already run.
 set(AMPC_TEST_EXCLUDE "" CACHE STRING "Regex of test sources to leave out")
+option(AMPC_TEST_UNITY_BUILD "Compile the largest test suites as unity batches" ON)
 
 # One executable per module: tests/<module>/*.cpp mirrors include/ampc/<module>/.
 # A module folder needs no CMake edits; add a .cpp and re-run cmake.
@@ -29,6 +30,27 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
   set(target ampc_test_${module})
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ampc_doctest_main ampc::sim ampc_warnings)
+  # The suites whose files share fixed-size instantiations (the same solver, MPC and plant
+  # sizes, Eigen's kernels) compile as two unity batches each: a template is instantiated and
+  # optimized once per batch instead of once per file (measured, clang -O2, CPU time: the qp
+  # suite 3.2x less, mpc 1.5x, pendulum 2.4x; core and estimation share too little to gain) and
+  # the two batches keep both cores busy. So that any files can share a translation unit, every
+  # test file keeps its names in a namespace named after it (<module>_<file>_test); the
+  # allocation counters (a replaced global operator new) and the mpc suite's shared models stay
+  # out of the batches.
+  if(AMPC_TEST_UNITY_BUILD AND module MATCHES "^(qp|mpc|pendulum|scalar_kernels)$")
+    list(LENGTH sources count)
+    math(EXPR batch "(${count} + 1) / 2")
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+  endif()
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${module}/allocation_counter.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/mpc/mpc_test_models.cpp
+                              TARGET_DIRECTORY ${target} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  if(module MATCHES "^(mpc|qp|estimation)$")
+    # Eigen aborts on a heap allocation while it is disallowed (the allocation tests); defined
+    # for the whole executable so that every translation unit sees the same inline code.
+    target_compile_definitions(${target} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
                                                ${PROJECT_SOURCE_DIR}/examples)
   if(module STREQUAL "pendulum")

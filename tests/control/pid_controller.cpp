@@ -11,6 +11,8 @@
 
 AMPC_DEFINE_ALLOCATION_COUNTER
 
+namespace control_pid_controller_test {
+
 namespace {
 
 // A unit-free mass m ẍ = F + F_d integrated exactly over one sample with the force held:
@@ -176,3 +178,5 @@ TEST_CASE("PID: update allocates nothing") {
   CHECK(allocations == 0);
   CHECK(u.allFinite());
 }
+
+}  // namespace control_pid_controller_test

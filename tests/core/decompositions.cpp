@@ -11,6 +11,8 @@
 #include <limits>
 #include <random>
 
+namespace core_decompositions_test {
+
 namespace {
 
 template <int N, typename Scalar>
@@ -124,3 +126,5 @@ TEST_CASE("PartialPivotLu: pivoting, singular and non-finite matrices") {
   m << 1, 0, 0, std::numeric_limits<double>::quiet_NaN();
   CHECK_FALSE(ampc::PartialPivotLu<2>(m).ok());
 }
+
+}  // namespace core_decompositions_test

@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+namespace core_discretize_test {
+
 using ampc::test::tight_tolerance;
 
 TEST_CASE_TEMPLATE("discretize_zoh: double integrator closed form", Scalar, double, float) {
@@ -112,3 +114,5 @@ TEST_CASE("discretize_zoh: bad input gets a status, never NaN") {
   CHECK(ampc::discretize_zoh(bad, 0.1).status == ampc::ModelStatus::NumericalIssue);
   CHECK(std::string(ampc::to_string(ampc::ModelStatus::InvalidTimeStep)) == "InvalidTimeStep");
 }
+
+}  // namespace core_discretize_test

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+namespace core_linearize_test {
+
 namespace {
 
 // Pendulum on a cart-like input: x = [φ, φ̇], u = [a],  φ̈ = -(g/l) sin φ - (a/l) cos φ - c φ̇.
@@ -80,3 +82,5 @@ TEST_CASE("linearize: float instantiation") {
   CHECK((sys.A.cast<double>() - expected.A).norm() <= 1e-5);
   CHECK((sys.B.cast<double>() - expected.B).norm() <= 1e-5);
 }
+
+}  // namespace core_linearize_test

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <limits>
 
+namespace core_matrix_exponential_test {
+
 namespace {
 
 template <int N, typename Scalar>
@@ -103,3 +105,5 @@ TEST_CASE("matrix_exponential: NaN, Inf and overflow are reported") {
   REQUIRE(ampc::matrix_exponential(ampc::Matrix<2, 2>(ampc::Matrix<2, 2>::Zero()), result));
   CHECK(result == ampc::Matrix<2, 2>::Identity());
 }
+
+}  // namespace core_matrix_exponential_test

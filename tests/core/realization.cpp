@@ -6,6 +6,8 @@
 #include <complex>
 #include <limits>
 
+namespace core_realization_test {
+
 namespace {
 const std::array<std::complex<double>, 5> test_points{
     {{0.3, 0.0}, {0.0, 2.0}, {-1.5, 0.7}, {4.0, -3.0}, {0.01, 10.0}}};
@@ -73,3 +75,5 @@ TEST_CASE("controllable_canonical: float and bad input") {
   CHECK(bad.status == ampc::ModelStatus::NonFiniteInput);
   CHECK(bad.value.is_finite());
 }
+
+}  // namespace core_realization_test

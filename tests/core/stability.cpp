@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+namespace core_stability_test {
+
 namespace {
 
 using Poly = std::vector<std::complex<double>>;
@@ -336,3 +338,5 @@ TEST_CASE("spectral_radius_below: float") {
   CHECK_FALSE(ampc::spectral_radius_below(a, 0.947f));
   CHECK(std::abs(ampc::spectral_radius(a, 1e-6f) - 0.9486833f) <= 1e-5f);
 }
+
+}  // namespace core_stability_test

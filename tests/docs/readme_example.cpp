@@ -7,6 +7,8 @@
 // --- README snippet begin ---
 #include <ampc/ampc.hpp>
 
+namespace docs_readme_example_test {
+
 double run_readme_example() {
   ampc::StateSpace<2, 1, 1> plant;  // double integrator: position, velocity
   plant.A << 0, 1, 0, 0;
@@ -37,3 +39,5 @@ double run_readme_example() {
 TEST_CASE("README example: the MPC drives the double integrator to the reference") {
   CHECK(std::abs(run_readme_example() - 1.0) < 1e-3);
 }
+
+}  // namespace docs_readme_example_test

@@ -6,6 +6,8 @@
 
 AMPC_DEFINE_ALLOCATION_COUNTER
 
+namespace estimation_allocations_test {
+
 using ampc::EstimationStatus;
 
 namespace {
@@ -120,3 +122,5 @@ TEST_CASE_TEMPLATE("estimation hot paths allocate nothing", Scalar, double, floa
   }
   CHECK(failures == 0);
 }
+
+}  // namespace estimation_allocations_test

@@ -2,6 +2,8 @@
 
 #include <random>
 
+namespace estimation_disturbance_model_test {
+
 using ampc::EstimationStatus;
 
 TEST_CASE_TEMPLATE("augment_with_disturbance: the block structure of eq. 16-17", Scalar, double,
@@ -112,3 +114,5 @@ TEST_CASE_TEMPLATE("disturbance-augmented Kalman filter recovers a constant dist
     CHECK((kf.state().template head<4>().template cast<double>() - x).norm() <= 0.02);
   }
 }
+
+}  // namespace estimation_disturbance_model_test

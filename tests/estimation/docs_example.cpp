@@ -54,6 +54,8 @@ bool estimate_once(const ampc::DiscreteStateSpace<4, 2, 2>& sys, const ampc::Vec
 }
 // [estimation-example]
 
+namespace estimation_docs_example_test {
+
 using ampc::test::read_file;
 using ampc::test::region;
 
@@ -71,3 +73,5 @@ TEST_CASE("docs/estimation.md: the usage example matches this file") {
   REQUIRE_FALSE(docs.empty());
   CHECK(docs.find(code) != std::string::npos);
 }
+
+}  // namespace estimation_docs_example_test

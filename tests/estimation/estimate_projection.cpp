@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+namespace estimation_estimate_projection_test {
+
 using ampc::EstimationStatus;
 
 namespace {
@@ -339,3 +341,5 @@ TEST_CASE("UnscentedKalmanFilter::set_state replaces the estimate and keeps the 
   REQUIRE(ampc::succeeded(ukf.predict(ampc::Vector<1>(0.0))));
   CHECK((ukf.state() - f(written, ampc::Vector<1>(0.0))).norm() <= 1e-12);
 }
+
+}  // namespace estimation_estimate_projection_test

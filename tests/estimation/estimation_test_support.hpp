@@ -1,9 +1,7 @@
 #pragma once
-// Shared by the estimation suite. Include it first in every file of tests/estimation: it turns
-// on Eigen's runtime allocation check for the whole executable (it must precede every Eigen
-// include so all translation units agree), and provides a test plant, Gaussian sampling and
-// χ² quantiles.
-#define EIGEN_RUNTIME_NO_MALLOC
+// Shared by the estimation suite: a test plant, Gaussian sampling and χ² quantiles. (Eigen's
+// runtime allocation check, EIGEN_RUNTIME_NO_MALLOC, is on for the whole suite:
+// tests/CMakeLists.txt.)
 
 #include <ampc/core/discretize.hpp>
 #include <ampc/estimation/estimation.hpp>

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+namespace estimation_kalman_filter_test {
+
 using ampc::EstimationStatus;
 using ampc::test::chi_square_quantile;
 using ampc::test::z975;
@@ -368,3 +370,5 @@ TEST_CASE_TEMPLATE("KalmanFilter: the edges of the numeric domain", Scalar, doub
   CHECK(unchanged());
   CHECK(std::string(ampc::to_string(EstimationStatus::InvalidInput)) == "InvalidInput");
 }
+
+}  // namespace estimation_kalman_filter_test

@@ -3,6 +3,8 @@
 #include <limits>
 #include <random>
 
+namespace estimation_parameter_augmented_model_test {
+
 using ampc::EstimationStatus;
 
 TEST_CASE("make_entrywise_parameter_model: any sizes, each θ on its entry; bad entries refused") {
@@ -256,3 +258,5 @@ TEST_CASE("with_disturbance: the joint model [x; d; θ] of eq. 8–17") {
   CHECK(Joint::parameters(xe) == theta);
   CHECK(Joint::state(xe) == ampc::Vector<3>(0.7, -1.1, 0.4));
 }
+
+}  // namespace estimation_parameter_augmented_model_test

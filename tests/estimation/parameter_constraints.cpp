@@ -11,6 +11,8 @@
 #include <limits>
 #include <random>
 
+namespace estimation_parameter_constraints_test {
+
 using ampc::EstimationStatus;
 
 namespace {
@@ -258,3 +260,5 @@ TEST_CASE("jury_triangle with EstimateProjection: a projected θ̂ gives a stabl
   CHECK(zt.segment<3>(1).cwiseAbs().maxCoeff() <= 1e-14);
   CHECK(std::abs(zt(5)) <= 1e-14);
 }
+
+}  // namespace estimation_parameter_constraints_test

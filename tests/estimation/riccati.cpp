@@ -6,6 +6,8 @@
 #include <cmath>
 #include <complex>
 
+namespace estimation_riccati_test {
+
 using ampc::EstimationStatus;
 
 namespace {
@@ -177,3 +179,5 @@ TEST_CASE("is_schur_stable agrees with the eigenvalues (rotations, Jordan blocks
   }
   CHECK(compared > 190);
 }
+
+}  // namespace estimation_riccati_test

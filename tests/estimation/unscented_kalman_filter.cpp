@@ -4,6 +4,8 @@
 #include <limits>
 #include <random>
 
+namespace estimation_unscented_kalman_filter_test {
+
 using ampc::EstimationStatus;
 
 namespace {
@@ -269,3 +271,5 @@ TEST_CASE("UnscentedKalmanFilter: the edges of the numeric domain") {
   CHECK(ukf.step(y, ampc::Vector<2>(0.0, below)) == EstimationStatus::InvalidInput);
   CHECK(unchanged());
 }
+
+}  // namespace estimation_unscented_kalman_filter_test

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+namespace estimation_unscented_transform_test {
+
 using ampc::EstimationStatus;
 
 TEST_CASE_TEMPLATE("unscented_transform: y = x^2 has the closed-form mean and variance", Scalar,
@@ -148,3 +150,5 @@ TEST_CASE("unscented_transform: failures are reported and the result stays finit
                                 ampc::UnscentedParameters<double>{-1.0, 2.0, 0.0});
   CHECK(invalid.status == EstimationStatus::InvalidParameters);
 }
+
+}  // namespace estimation_unscented_transform_test

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+namespace fuzzy_docs_example_test {
+
 namespace fz = ampc::fuzzy;
 
 namespace {
@@ -127,3 +129,5 @@ TEST_CASE("docs example: the CSV has one row per sample and 2(m + 1) bounds per 
   CHECK(commas == 601 * 12);
   CHECK(progress.find("11/11 simulations") != std::string::npos);
 }
+
+}  // namespace fuzzy_docs_example_test

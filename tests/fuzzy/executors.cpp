@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+namespace fuzzy_executors_test {
+
 namespace fz = ampc::fuzzy;
 namespace {
 
@@ -252,3 +254,5 @@ TEST_CASE("checkpoint: truncated, corrupt, foreign and non-checkpoint files are 
             .status == fz::FuzzyStatus::CheckpointIoError);
   CHECK(calls == 0);
 }
+
+}  // namespace fuzzy_executors_test

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+namespace fuzzy_fuzzy_numbers_test {
+
 namespace fz = ampc::fuzzy;
 
 static_assert(fz::FuzzyParameter<fz::TriangularFuzzyNumber<double>>);
@@ -230,3 +232,5 @@ TEST_CASE("FuzzyNumber: nestedness check and bad input") {
   CHECK(finer.value.cuts()[1] == I{0.5, 3.5});
   CHECK(finer.value.cuts()[2] == I{1.0, 3.0});
 }
+
+}  // namespace fuzzy_fuzzy_numbers_test

@@ -5,6 +5,8 @@
 #include <span>
 #include <vector>
 
+namespace fuzzy_influence_measures_test {
+
 namespace fz = ampc::fuzzy;
 using Params = std::vector<fz::TriangularFuzzyNumber<double>>;
 using Span = std::span<const double>;
@@ -269,3 +271,5 @@ TEST_CASE("influence measures: float instantiation") {
   CHECK(im.shares(0) == doctest::Approx(0.6).epsilon(1e-5));
   CHECK(im.degree_of_influence(0) == doctest::Approx(0.5).epsilon(1e-5));
 }
+
+}  // namespace fuzzy_influence_measures_test

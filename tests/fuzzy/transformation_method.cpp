@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+namespace fuzzy_transformation_method_test {
+
 namespace fz = ampc::fuzzy;
 using Params = std::vector<fz::TriangularFuzzyNumber<double>>;
 using Span = std::span<const double>;
@@ -504,3 +506,5 @@ TEST_CASE("transformation method: the edges of the numeric domain") {
   CHECK(evaluations == 0);
   CHECK(std::string(fz::to_string(fz::FuzzyStatus::InvalidInput)) == "InvalidInput");
 }
+
+}  // namespace fuzzy_transformation_method_test

@@ -11,6 +11,8 @@
 
 AMPC_DEFINE_ALLOCATION_COUNTER
 
+namespace monitor_cycle_monitor_test {
+
 using Seconds = std::chrono::duration<double>;
 
 TEST_CASE("CycleMonitor: statistics equal the exact ones of the recorded sample") {
@@ -63,3 +65,5 @@ TEST_CASE("CycleMonitor: record allocates nothing") {
   CHECK(scope.count() == 0);
   CHECK(monitor.count() == 1000);
 }
+
+}  // namespace monitor_cycle_monitor_test

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+namespace monitor_running_statistics_test {
+
 TEST_CASE_TEMPLATE("RunningStatistics: equals the direct formulas", Scalar, double, float) {
   ampc::RunningStatistics<Scalar> stats;
   CHECK(stats.rms() == 0);
@@ -31,3 +33,5 @@ TEST_CASE_TEMPLATE("RunningStatistics: equals the direct formulas", Scalar, doub
   stats.reset();
   CHECK(stats.count() == 0);
 }
+
+}  // namespace monitor_running_statistics_test

@@ -1,7 +1,5 @@
 // AdaptiveMpc (eq. 8–10): equals the nominal MPC step for step at θ = 0, removes the
 // model-mismatch error with the true θ, rejects bad models.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/estimation/parameter_augmented_model.hpp>
 #include <ampc/mpc/adaptive_mpc.hpp>
@@ -13,6 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+
+namespace mpc_adaptive_mpc_test {
 
 namespace {
 
@@ -158,3 +158,5 @@ TEST_CASE("AdaptiveMpc: non-finite models give InvalidModel; overflowing ones ar
   CHECK(r4.status == ampc::MpcStatus::Success);
   CHECK(r4.u.allFinite());
 }
+
+}  // namespace mpc_adaptive_mpc_test

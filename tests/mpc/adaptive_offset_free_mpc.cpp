@@ -2,8 +2,6 @@
 // OffsetFreeMpc step for step; with a changing model each step is the first step of an
 // OffsetFreeMpc configured with that model; its validity policy falls back to the last
 // accepted model with d̂ still entering the prediction.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/estimation/parameter_augmented_model.hpp>
 #include <ampc/mpc/adaptive_offset_free_mpc.hpp>
@@ -15,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+
+namespace mpc_adaptive_offset_free_mpc_test {
 
 namespace {
 
@@ -163,3 +163,5 @@ TEST_CASE("AdaptiveOffsetFreeMpc: rejected and non-finite models, bad d̂") {
   CHECK(r3.u.allFinite());
   CHECK(r3.predicted_outputs.allFinite());
 }
+
+}  // namespace mpc_adaptive_offset_free_mpc_test

@@ -1,8 +1,6 @@
 // Every step of the three controllers is allocation-free (global new counter and
 // EIGEN_RUNTIME_NO_MALLOC), on the solved path and on the failure paths (for AdaptiveMpc also
 // rejected, non-finite and overflowing models), double and float.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/mpc/mpc.hpp>
 
@@ -13,6 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+
+namespace mpc_allocations_test {
 
 namespace {
 
@@ -148,3 +148,5 @@ TEST_CASE_TEMPLATE("LinearMpc, OffsetFreeMpc, AdaptiveMpc: step is allocation-fr
             },
             iterations) == 0);
 }
+
+}  // namespace mpc_allocations_test

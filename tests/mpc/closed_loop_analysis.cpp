@@ -1,8 +1,6 @@
 // Robust-stability analysis (closed_loop_analysis.hpp): the unconstrained gain against closed
 // forms and batch least squares, the closed-loop matrix against simulations of the real
 // controllers and Kalman filters, and a plant-model mismatch that destabilizes the loop.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/estimation/disturbance_model.hpp>
 #include <ampc/estimation/kalman_filter.hpp>
@@ -24,6 +22,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace mpc_closed_loop_analysis_test {
 
 // [closed-loop-example]
 // Spectral radius of the unconstrained loop of a configured controller (LinearMpc,
@@ -599,3 +599,5 @@ TEST_CASE("docs/mpc.md: the robust-stability example matches this file") {
   REQUIRE_FALSE(docs.empty());
   CHECK(docs.find(code) != std::string::npos);
 }
+
+}  // namespace mpc_closed_loop_analysis_test

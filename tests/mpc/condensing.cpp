@@ -1,6 +1,4 @@
 // Prediction matrices and the condensed QP against naive simulation and dense algebra.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/mpc/condensing.hpp>
 #include <ampc/mpc/prediction.hpp>
@@ -13,6 +11,8 @@
 
 #include <memory>
 #include <string>
+
+namespace mpc_condensing_test {
 
 namespace {
 
@@ -206,3 +206,5 @@ TEST_CASE("Prediction: build, responses and Hessian are allocation-free and reje
   CHECK(pred->build(A * 1e30, B, C, D, E, OutputWindow::CurrentStep) ==
         ampc::ModelStatus::NumericalIssue);
 }
+
+}  // namespace mpc_condensing_test

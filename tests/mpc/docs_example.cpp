@@ -1,7 +1,5 @@
 // The usage example of docs/mpc.md, compiled and run here. The text between the two markers
 // must appear verbatim in the document (checked below), so the docs cannot go stale.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc_test_support.hpp>
 #include <docs_snippet.hpp>
@@ -103,6 +101,8 @@ int run_three_controllers(const ampc::DiscreteStateSpace<4, 2, 2>& sys, const Re
 }
 // [mpc-example]
 
+namespace mpc_docs_example_test {
+
 using ampc::test::read_file;
 using ampc::test::region;
 
@@ -121,3 +121,5 @@ TEST_CASE("docs/mpc.md: the usage example matches this file") {
   REQUIRE_FALSE(docs.empty());
   CHECK(docs.find(code) != std::string::npos);
 }
+
+}  // namespace mpc_docs_example_test

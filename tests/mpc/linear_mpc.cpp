@@ -1,7 +1,5 @@
 // LinearMpc: unconstrained steps against batch least squares, limits along closed loops,
 // the failure policy and the setup validation.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/mpc/linear_mpc.hpp>
 
@@ -13,6 +11,8 @@
 #include <limits>
 #include <memory>
 #include <string>
+
+namespace mpc_linear_mpc_test {
 
 namespace {
 
@@ -490,3 +490,5 @@ TEST_CASE_TEMPLATE("LinearMpc: the edges of the numeric domain", Scalar, double,
   t.output_limits.linear_penalty = below;
   not_configured(sys, t);
 }
+
+}  // namespace mpc_linear_mpc_test

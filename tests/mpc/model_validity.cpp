@@ -5,8 +5,6 @@
 // The pendulum model's ZOH A has spectral radius exactly 1 (undamped, simple eigenvalues
 // e^{±iωΔt}), so s·A has spectral radius s: the unstable models below have a closed-form
 // radius.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/mpc/adaptive_mpc.hpp>
 #include <ampc/mpc/linear_mpc.hpp>
@@ -18,6 +16,8 @@
 #include <limits>
 #include <memory>
 #include <string>
+
+namespace mpc_model_validity_test {
 
 namespace {
 
@@ -378,3 +378,5 @@ TEST_CASE("model validity: NaN and overflowing models give InvalidModel; the fal
   check_same(r2, f.linear->step(s.x, s.y_ref, s.u_prev));
   CHECK(f.adaptive->rejected_models() == 1);
 }
+
+}  // namespace mpc_model_validity_test

@@ -1,6 +1,5 @@
 // The reference computations and the pendulum model of mpc_test_models.hpp, compiled once for
 // the mpc suite: they instantiate decompositions and the ZOH, which cost GCC seconds per TU.
-#define EIGEN_RUNTIME_NO_MALLOC  // as in every mpc test file: the same inline code in all TUs
 
 #include "mpc_test_models.hpp"
 

@@ -1,8 +1,6 @@
 // OffsetFreeMpc with the disturbance-augmented Kalman filter (eq. 13–17): zero steady-state
 // error on a mismatched plant with an unknown constant disturbance, where the nominal MPC
 // with a plain Kalman filter keeps an offset.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/estimation/disturbance_model.hpp>
 #include <ampc/estimation/kalman_filter.hpp>
@@ -13,6 +11,8 @@
 #include "mpc_test_models.hpp"
 
 #include <memory>
+
+namespace mpc_offset_free_mpc_test {
 
 namespace {
 
@@ -145,3 +145,5 @@ TEST_CASE("OffsetFreeMpc: d̂ enters the prediction through Ξ and NaN d̂ is re
   CHECK(bad.status == ampc::MpcStatus::NonFiniteInput);
   CHECK(bad.u == u);
 }
+
+}  // namespace mpc_offset_free_mpc_test

@@ -1,7 +1,5 @@
 // Constrained LinearMpc against the same MPC posed in non-condensed form: inputs and states
 // as decision variables, the dynamics as equality rows, solved by the bundled QP solver.
-#define EIGEN_RUNTIME_NO_MALLOC  // in every mpc test file, before Eigen: the same inline code in
-                                 // all TUs
 
 #include <ampc/mpc/linear_mpc.hpp>
 #include <ampc/qp/active_set_solver.hpp>
@@ -14,6 +12,8 @@
 #include <algorithm>
 #include <memory>
 #include <string>
+
+namespace mpc_sparse_formulation_test {
 
 namespace {
 
@@ -276,3 +276,5 @@ TEST_CASE("LinearMpc soft output limits equal the non-condensed soft and hard fo
   CHECK(satisfied >= 10);
   CHECK(violated >= 5);
 }
+
+}  // namespace mpc_sparse_formulation_test

@@ -11,6 +11,8 @@
 #include <complex>
 #include <numbers>
 
+namespace pendulum_cascade_test {
+
 namespace {
 
 // Gain and phase (rad) of the cart x response to a sinusoidal x set-point of frequency f (Hz),
@@ -103,3 +105,5 @@ TEST_CASE("sensors: encoders quantize to their resolution and add the configured
       (pendulum::measured_sphere_position(p, q) - pendulum::sphere_position<double>(p, q).head<2>())
           .norm() == 0.0);
 }
+
+}  // namespace pendulum_cascade_test

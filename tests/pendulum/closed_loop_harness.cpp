@@ -8,6 +8,8 @@
 
 #include <thread>
 
+namespace pendulum_closed_loop_harness_test {
+
 namespace {
 
 struct HoldCarts {
@@ -68,3 +70,5 @@ TEST_CASE("closed-loop harness: reproducible per seed and safe to run in paralle
   CHECK(same_series(parallel_a, first));
   CHECK(same_series(parallel_b, run(pendulum::Scenario::Circle, 3, 2.0)));
 }
+
+}  // namespace pendulum_closed_loop_harness_test

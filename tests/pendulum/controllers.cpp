@@ -8,6 +8,8 @@
 #include <memory>
 #include <thread>
 
+namespace pendulum_controllers_test {
+
 namespace {
 
 using pendulum::ControllerKind;
@@ -193,3 +195,5 @@ TEST_CASE("controllers: a model the MPC rejects makes run_closed_loop fail clean
     CHECK(result.samples.empty());
   }
 }
+
+}  // namespace pendulum_controllers_test

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 
+namespace pendulum_energy_test {
+
 namespace {
 
 // Rod and sphere with the carts held: x = [α, β, α̇, β̇], no input.
@@ -149,3 +151,5 @@ TEST_CASE("energy: friction and damping only dissipate") {
   }
   CHECK(previous < initial - 0.1);
 }
+
+}  // namespace pendulum_energy_test

@@ -13,6 +13,8 @@
 #include <memory>
 #include <string>
 
+namespace pendulum_float_controllers_test {
+
 namespace {
 
 using pendulum::ControllerKind;
@@ -146,3 +148,5 @@ TEST_CASE("float controllers: every controller in float tracks like double in th
     }
   }
 }
+
+}  // namespace pendulum_float_controllers_test

@@ -11,6 +11,8 @@
 
 #include <cmath>
 
+namespace pendulum_model_test {
+
 namespace {
 
 using Matrix3 = Eigen::Matrix3d;
@@ -200,3 +202,5 @@ TEST_CASE("model: the plant right-hand side allocates nothing") {
   CHECK(allocations == 0);
   CHECK(dx.allFinite());
 }
+
+}  // namespace pendulum_model_test

@@ -13,6 +13,8 @@
 #include <numbers>
 #include <vector>
 
+namespace pendulum_oscillation_test {
+
 namespace {
 
 pendulum::Parameters frictionless() {
@@ -185,3 +187,5 @@ TEST_CASE(
     CHECK(deviation <= 10 * amplitude * amplitude);
   }
 }
+
+}  // namespace pendulum_oscillation_test

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <string>
 
+namespace pendulum_paper_claims_test {
+
 namespace {
 
 using pendulum::ControllerKind;
@@ -215,3 +217,5 @@ TEST_CASE("paper claims: the results tables of docs/pendulum.md and README.md eq
     CHECK(rows == static_cast<int>(3 * num_controllers));
   }
 }
+
+}  // namespace pendulum_paper_claims_test

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <complex>
 
+namespace pendulum_prediction_model_test {
+
 namespace {
 
 using Complex = std::complex<double>;
@@ -127,3 +129,5 @@ TEST_CASE("prediction model: discrete step response equals the sampled continuou
   }
   CHECK(worst <= 1e-9);
 }
+
+}  // namespace pendulum_prediction_model_test

@@ -20,6 +20,8 @@
 #include <random>
 #include <string>
 
+namespace pendulum_soak_test {
+
 namespace {
 
 double soak_seconds() {
@@ -251,3 +253,5 @@ TEST_CASE("soak: dr and adaptive-dr on the 2 kg added-mass plant stay bounded fo
     CHECK(s.max_cart_travel < pendulum::cart_travel_limit);
   }
 }
+
+}  // namespace pendulum_soak_test

@@ -1,4 +1,3 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include <ampc/qp/qp.hpp>
 
 #include <allocation_counter.hpp>
@@ -9,6 +8,8 @@
 #include <array>
 #include <limits>
 #include <vector>
+
+namespace qp_allocation_test {
 
 // set_hessian, solve, resolve, reset and kkt_residual allocate nothing: proven with a global
 // operator-new counter (tests/qp/allocation_counter.cpp) and with Eigen's run-time malloc check
@@ -73,3 +74,5 @@ TEST_CASE("allocation: the counter does detect allocations") {
   CHECK(scope.count() >= 1);
   CHECK(Eigen::internal::is_malloc_allowed());
 }
+
+}  // namespace qp_allocation_test

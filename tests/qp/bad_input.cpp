@@ -1,4 +1,3 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include <ampc/qp/qp.hpp>
 
 #include <ampc_test_support.hpp>
@@ -8,6 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <string_view>
+
+namespace qp_bad_input_test {
 
 // Bad input gets a clear status and a finite, documented point; the iteration limit is honoured.
 
@@ -473,3 +474,5 @@ TEST_CASE_TEMPLATE("numeric domain: the edges of H, g, A and the bounds", Scalar
         100 * std::numeric_limits<Scalar>::epsilon());
   CHECK(again.iterations == 0);
 }
+
+}  // namespace qp_bad_input_test

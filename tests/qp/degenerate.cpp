@@ -1,4 +1,3 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include <ampc/qp/qp.hpp>
 
 #include <ampc_test_support.hpp>
@@ -7,6 +6,8 @@
 
 #include <cmath>
 #include <numbers>
+
+namespace qp_degenerate_test {
 
 // Degenerate QPs: linearly dependent active constraints, duplicated rows, zero-width bounds,
 // more active constraints than variables, zero rows. Each is checked against the hand solution,
@@ -158,3 +159,5 @@ TEST_CASE("degenerate: zero rows are ignored when their range contains 0") {
   CHECK((r.x - ampc::Vector<2>(0.5, 0.5)).norm() <= 1e-12);
   CHECK(r.constraint_multipliers(0) == 0.0);
 }
+
+}  // namespace qp_degenerate_test

@@ -1,9 +1,10 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include <ampc/qp/qp.hpp>
 
 #include <ampc_test_support.hpp>
 
 #include "qp_test_support.hpp"
+
+namespace qp_hand_solved_test {
 
 // QPs solved by hand (closed forms in the comments); each result is compared with the hand
 // solution (x and multipliers, sign convention Hx + g = Aᵀλ + λ_b) and with the KKT residual.
@@ -230,3 +231,5 @@ TEST_CASE("hand-solved: brute force agrees on every hand-solved feasible problem
   ampc::ActiveSetSolver<2, 3> solver;
   CHECK(solver.solve(p).status == ampc::QpStatus::Infeasible);
 }
+
+}  // namespace qp_hand_solved_test

@@ -1,4 +1,3 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include <ampc/qp/detail/inverse_factor_qr.hpp>
 
 #include <ampc_test_support.hpp>
@@ -7,6 +6,8 @@
 
 #include <random>
 #include <vector>
+
+namespace qp_inverse_factor_qr_test {
 
 // The working-set factorization keeps its two invariants through appends and removals:
 // J Jᵀ = H⁻¹ (J = L⁻ᵀ Q with Q orthogonal) and Jᵀ N = [R; 0] with R upper triangular, where N
@@ -115,3 +116,5 @@ TEST_CASE("inverse factor QR: invariants through appends and removals") {
   const Eigen::Matrix2d R = f.R().topLeftCorner<2, 2>();
   CHECK((R.transpose() * y.head<2>() - b.head<2>()).norm() <= 1e-12);
 }
+
+}  // namespace qp_inverse_factor_qr_test

@@ -1,5 +1,6 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include "randomized_suite.hpp"
+
+namespace qp_randomized_float_test {
 
 using namespace ampc::test::randomized;
 
@@ -19,3 +20,5 @@ TEST_CASE("randomized: float instantiation with looser tolerances") {
   tally += run_suite<10, 12, float>(302, float_counts[1], false, options);
   CHECK(tally.problems == (float_counts[0] + float_counts[1]) / scale_down);
 }
+
+}  // namespace qp_randomized_float_test

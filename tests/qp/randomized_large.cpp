@@ -1,5 +1,6 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include "randomized_suite.hpp"
+
+namespace qp_randomized_large_test {
 
 using namespace ampc::test::randomized;
 
@@ -14,3 +15,5 @@ TEST_CASE("randomized: larger problems against KKT") {
   tally += run_suite<20, 40>(206, c[5], false);
   check_tally(tally, large_counts);
 }
+
+}  // namespace qp_randomized_large_test

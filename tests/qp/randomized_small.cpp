@@ -1,5 +1,6 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include "randomized_suite.hpp"
+
+namespace qp_randomized_small_test {
 
 using namespace ampc::test::randomized;
 
@@ -14,3 +15,5 @@ TEST_CASE("randomized: small problems against KKT and brute-force enumeration") 
   tally += run_suite<6, 8>(106, c[5], true, brute_force_options(7));
   check_tally(tally, small_counts);
 }
+
+}  // namespace qp_randomized_small_test

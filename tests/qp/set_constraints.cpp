@@ -4,6 +4,8 @@
 
 #include "qp_test_support.hpp"
 
+namespace qp_set_constraints_test {
+
 // set_constraints() fixes A as set_hessian() fixes H: resolve() of the vectors alone then equals
 // the whole-problem resolve() bit for bit, a refused A changes nothing, and a whole problem with
 // another A sets it.
@@ -137,3 +139,5 @@ TEST_CASE("set_constraints: a whole problem with another A sets it; NaN in it is
   p.A(0, 0) = std::numeric_limits<double>::quiet_NaN();
   CHECK(solver.resolve(p).status == ampc::QpStatus::NonFiniteInput);
 }
+
+}  // namespace qp_set_constraints_test

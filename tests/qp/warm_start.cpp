@@ -1,9 +1,10 @@
-#define EIGEN_RUNTIME_NO_MALLOC
 #include <ampc/qp/qp.hpp>
 
 #include <ampc_test_support.hpp>
 
 #include "qp_test_support.hpp"
+
+namespace qp_warm_start_test {
 
 // Warm starts: along perturbed sequences (constant H with resolve, changing H with solve,
 // changing A) the warm-started result equals the cold one; stale or wrong working sets still
@@ -258,3 +259,5 @@ TEST_CASE("warm start: reset forgets the working set") {
   CHECK(solver.solve(p).iterations == 0);
   CHECK((solver.result().x - ampc::Vector<2>(1, 1)).norm() <= 1e-12);
 }
+
+}  // namespace qp_warm_start_test

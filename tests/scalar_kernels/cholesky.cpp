@@ -4,6 +4,8 @@
 #include <ampc_test_support.hpp>
 #include <cholesky_checks.hpp>
 
+namespace scalar_kernels_cholesky_test {
+
 static_assert(!Eigen::internal::packet_traits<double>::Vectorizable &&
                   !Eigen::internal::packet_traits<float>::Vectorizable,
               "this suite must be compiled with EIGEN_DONT_VECTORIZE");
@@ -12,3 +14,5 @@ TEST_CASE_TEMPLATE("Cholesky without SIMD: L Lᵀ = m and m⁻¹b on random SPD 
                    double, float) {
   ampc::test::check_cholesky_on_random_matrices<Scalar>();
 }
+
+}  // namespace scalar_kernels_cholesky_test

@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+namespace sim_signals_test {
+
 TEST_CASE_TEMPLATE("GaussianPulse: eq. 19 with the paper's defaults", Scalar, double, float) {
   const ampc::sim::GaussianPulse<Scalar> pulse;
   CHECK(pulse(Scalar(1)) == doctest::Approx(5.0));
@@ -59,3 +61,5 @@ TEST_CASE("quantize: nearest multiple of the resolution") {
   }
   CHECK(ampc::sim::quantize(0.26f, 0.5f) == 0.5f);
 }
+
+}  // namespace sim_signals_test

@@ -10,6 +10,8 @@
 
 AMPC_DEFINE_ALLOCATION_COUNTER
 
+namespace sim_zoh_plant_test {
+
 namespace {
 
 // Damped oscillator with a force input: x = [position, velocity].
@@ -266,3 +268,5 @@ TEST_CASE("ZohPlant: advance allocates nothing and copies evolve independently")
   REQUIRE(copy.advance(ampc::Vector<1>(-1.0), 0.3) == ampc::sim::SimStatus::Success);
   CHECK(plant.state() != copy.state());
 }
+
+}  // namespace sim_zoh_plant_test
