@@ -2,6 +2,10 @@
 
 #include <ampc_test_support.hpp>
 
+#include <type_traits>
+
+namespace core_state_space_test {
+
 // The models are flat aggregates: initialized in the order A, B, C, D (then dt), also with
 // designated initializers, with the defaults A = 0 (continuous) and A = I (discrete).
 TEST_CASE("state-space models: aggregate initialization and defaults") {
@@ -43,3 +47,6 @@ TEST_CASE("state-space models: aggregate initialization and defaults") {
   static_assert(std::is_same_v<ampc::DiscreteStateSpace<3, 2, 1, float>::StateVector,
                                ampc::Vector<3, float>>);
 }
+
+}  // namespace core_state_space_test
+
