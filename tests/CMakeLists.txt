@@ -32,8 +32,9 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
   target_link_libraries(${target} PRIVATE ampc_doctest_main ampc::sim ampc_warnings)
   # The suites whose files share fixed-size instantiations (the same solver, MPC and plant
   # sizes, Eigen's kernels) compile as two unity batches each: a template is instantiated and
-  # optimized once per batch instead of once per file (measured, clang -O2, CPU time: the qp
-  # suite 3.2x less, mpc 1.5x, pendulum 2.4x; core and estimation share too little to gain) and
+  # optimized once per batch instead of once per file (measured, clang -O2, the files' summed
+  # compile time against the batches': qp 3.2x less, mpc 1.5x, pendulum 2.4x; the core suite
+  # shares too little to gain; docs/architecture.md, "Build cost") and
   # the two batches keep both cores busy. So that any files can share a translation unit, every
   # test file keeps its names in a namespace named after it (<module>_<file>_test); the
   # allocation counters (a replaced global operator new) and the mpc suite's shared models stay
