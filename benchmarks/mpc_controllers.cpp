@@ -6,7 +6,8 @@
 // reference (radius 0.3 m, period 4 s, limits active in the transients), 1 = square wave
 // ±0.3 m every 1.5 s (the Δu limits are active after each jump). Medians over 10 repetitions;
 // the machine is a shared 2-core box, so expect noise. The scaling over P and M is in
-// mpc_scaling.cpp (built with AMPC_BENCH_SCALING=ON).
+// mpc_scaling.cpp (built with AMPC_BENCH_SCALING=ON). BM_Argument*Check: the cost of the step's
+// entry check of its arguments, without and with the numeric domain.
 #include "mpc_closed_loop.hpp"
 
 #include <benchmark/benchmark.h>
@@ -110,6 +111,34 @@ void BM_RebuildDense(benchmark::State& state) {
   }
 }
 
+/// The entry check of one step's arguments at the pendulum's sizes (x̂: 4, d̂: 2, Y_d: 140,
+/// u_{k−1}: 2): the finiteness check alone (what the step checked before the numeric domain)
+/// against `check_entries` (finiteness and domain in one pass), so that the domain's own cost
+/// is the difference; the ratio to a step is against BM_LinearMpc of the same run.
+template <bool WithDomain>
+void BM_ArgumentCheck(benchmark::State& state) {
+  ampc::Vector<4> x = ampc::Vector<4>::Constant(0.3);
+  ampc::Vector<2> d = ampc::Vector<2>::Constant(0.01);
+  ampc::Vector<140> y_ref = ampc::Vector<140>::Constant(0.2);
+  ampc::Vector<2> u = ampc::Vector<2>::Constant(0.1);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x.data());
+    benchmark::DoNotOptimize(y_ref.data());
+    if constexpr (WithDomain) {
+      benchmark::DoNotOptimize(ampc::check_entries(x, d, y_ref, u));
+    } else {
+      benchmark::DoNotOptimize(ampc::all_finite(x) && ampc::all_finite(d) &&
+                               ampc::all_finite(y_ref) && ampc::all_finite(u));
+    }
+  }
+}
+void BM_ArgumentFiniteCheck(benchmark::State& state) {
+  BM_ArgumentCheck<false>(state);
+}
+void BM_ArgumentDomainCheck(benchmark::State& state) {
+  BM_ArgumentCheck<true>(state);
+}
+
 void settings(benchmark::internal::Benchmark* b) {
   b->MinTime(0.05)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 }
@@ -125,5 +154,7 @@ BENCHMARK(BM_OffsetFreeMpc)->Apply(scenarios);
 BENCHMARK(BM_AdaptiveMpc)->Apply(scenarios);
 BENCHMARK(BM_RebuildStructured)->Apply(settings);
 BENCHMARK(BM_RebuildDense)->Apply(settings);
+BENCHMARK(BM_ArgumentFiniteCheck)->Apply(settings)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_ArgumentDomainCheck)->Apply(settings)->Unit(benchmark::kNanosecond);
 
 BENCHMARK_MAIN();

@@ -79,40 +79,46 @@ struct NumericDomain {
     return Bits(b - 1 < min_bits - 1) | Bits(b - max_bits - 1 < infinity_bits - max_bits - 1);
   }
 
-  /// True when every coefficient of @p m passes `outside`: each finite nonzero one has a
-  /// magnitude in [m, M]; NaN, ±∞ and zeros pass (see the class). One vectorized OR reduction.
-  template <typename Derived>
-  [[nodiscard]] static bool contains(const Eigen::DenseBase<Derived>& m) noexcept {
-    Bits non_finite = 0;
-    Bits outside_domain = 0;
-    scan(m, non_finite, outside_domain);
-    return outside_domain == 0;
+  /// Nonzero exactly when @p x is not a valid input entry: NaN, ±∞, or finite, nonzero and
+  /// outside [m, M]. Two range tests on b = |x|'s bits (0 < b < m, b > M; ∞ and NaN lie above
+  /// M): the hot path's one test of an argument, cheaper than `outside` plus a finiteness
+  /// test; which of the two a suspect entry is, is asked only when there is one.
+  [[nodiscard]] static constexpr Bits suspect(Scalar x) noexcept {
+    const Bits b = std::bit_cast<Bits>(x) & magnitude_mask;
+    return Bits(b - 1 < min_bits - 1) | Bits(b > max_bits);
   }
 
-  /// ORs into @p non_finite and @p outside_domain, in one pass over @p m, whether an entry is
-  /// NaN or ±∞ (b ≥ the bits of ∞) and whether a finite one is outside [m, M] (@ref outside):
-  /// the entry check of a hot path that reports both (see @ref check_entries) reads its data
-  /// once, not once for finiteness and once for the domain.
-  template <typename Derived>
-  static void scan(const Eigen::DenseBase<Derived>& m, Bits& non_finite,
-                   Bits& outside_domain) noexcept {
+  /// Nonzero exactly when @p x is NaN or ±∞ (b ≥ the bits of ∞).
+  [[nodiscard]] static constexpr Bits non_finite(Scalar x) noexcept {
+    return Bits((std::bit_cast<Bits>(x) & magnitude_mask) >= infinity_bits);
+  }
+
+  /// The OR of @p test (`outside`, `suspect` or `non_finite`) over the coefficients of @p m: one
+  /// vectorized reduction, nonzero when some coefficient passes the test.
+  template <typename Derived, typename Test>
+  [[nodiscard]] static Bits any_of(const Eigen::DenseBase<Derived>& m, Test test) noexcept {
     static_assert(std::is_same_v<typename Derived::Scalar, Scalar>,
                   "NumericDomain: the matrix must hold the domain's Scalar");
     const Derived& d = m.derived();
-    const auto visit = [&](Scalar x) {
-      non_finite |= Bits((std::bit_cast<Bits>(x) & magnitude_mask) >= infinity_bits);
-      outside_domain |= outside(x);
-    };
+    Bits any = 0;
     if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<Derived>, Derived>) {
       // One flat loop over the storage: the compilers vectorize it, not the unrolled
       // coefficient accessors of a fixed-size matrix (10× slower for 20×20).
       const Scalar* data = d.data();
-      for (Eigen::Index i = 0; i < d.size(); ++i) visit(data[i]);
+      for (Eigen::Index i = 0; i < d.size(); ++i) any |= test(data[i]);
     } else {
       for (Eigen::Index j = 0; j < d.cols(); ++j) {
-        for (Eigen::Index i = 0; i < d.rows(); ++i) visit(d.coeff(i, j));
+        for (Eigen::Index i = 0; i < d.rows(); ++i) any |= test(d.coeff(i, j));
       }
     }
+    return any;
+  }
+
+  /// True when every coefficient of @p m passes `outside`: each finite nonzero one has a
+  /// magnitude in [m, M]; NaN, ±∞ and zeros pass (see the class). One vectorized OR reduction.
+  template <typename Derived>
+  [[nodiscard]] static bool contains(const Eigen::DenseBase<Derived>& m) noexcept {
+    return any_of(m, outside) == 0;
   }
 
   /// The scalar form of @ref contains.
@@ -126,14 +132,11 @@ struct NumericDomain {
 };
 
 /// True when every finite nonzero coefficient of @p m (matrices of one Scalar) lies in the
-/// numeric domain of its scalar type (`NumericDomain<Scalar>::contains`): one reduction over all.
+/// numeric domain of its scalar type (`NumericDomain<Scalar>::contains`).
 template <typename... Derived>
 [[nodiscard]] bool in_numeric_domain(const Eigen::DenseBase<Derived>&... m) noexcept {
   using Domain = NumericDomain<std::common_type_t<typename Derived::Scalar...>>;
-  typename Domain::Bits non_finite = 0;
-  typename Domain::Bits outside_domain = 0;
-  (Domain::scan(m, non_finite, outside_domain), ...);
-  return outside_domain == 0;
+  return (Domain::any_of(m, Domain::outside) | ...) == 0;
 }
 
 /// What a check of input entries found, in the precedence the modules report it: a NaN or ±∞
@@ -145,16 +148,15 @@ enum class EntryCheck {
   Outside,    ///< every entry finite, some outside the domain
 };
 
-/// The @ref EntryCheck of all of @p m (matrices of one Scalar), each read once.
+/// The @ref EntryCheck of all of @p m (matrices of one Scalar): one pass of
+/// `NumericDomain::suspect` over them, which replaces a finiteness check and a domain check;
+/// only when it finds an entry, a second pass tells NonFinite from Outside.
 template <typename... Derived>
 [[nodiscard]] EntryCheck check_entries(const Eigen::DenseBase<Derived>&... m) noexcept {
-  using Scalar = std::common_type_t<typename Derived::Scalar...>;
-  using Domain = NumericDomain<Scalar>;
-  typename Domain::Bits non_finite = 0;
-  typename Domain::Bits outside_domain = 0;
-  (Domain::scan(m, non_finite, outside_domain), ...);
-  if (non_finite != 0) return EntryCheck::NonFinite;
-  return outside_domain != 0 ? EntryCheck::Outside : EntryCheck::Valid;
+  using Domain = NumericDomain<std::common_type_t<typename Derived::Scalar...>>;
+  if ((Domain::any_of(m, Domain::suspect) | ...) == 0) return EntryCheck::Valid;
+  return (Domain::any_of(m, Domain::non_finite) | ...) != 0 ? EntryCheck::NonFinite
+                                                            : EntryCheck::Outside;
 }
 
 /// @p m with its subnormal coefficients set to zero, for values the loop computes itself (tiny
