@@ -159,4 +159,30 @@ TEST_CASE("AdaptiveMpc: non-finite models give InvalidModel; overflowing ones ar
   CHECK(r4.u.allFinite());
 }
 
+TEST_CASE("AdaptiveMpc: the domain is judged before NaN and before the model is used") {
+  const auto sys = ampc::test::pendulum_model<double>(0.01, true);
+  const auto mpc = std::make_unique<ampc::AdaptiveMpc<4, 2, 2, P, M>>();
+  REQUIRE(mpc->configure(sys, paper_tuning<double>()) == ampc::MpcStatus::Success);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double outside = 4 * ampc::NumericDomain<double>::max_magnitude;
+  const ampc::Vector<2> u(0.1, -0.2);
+  ampc::Vector<4> x_nan = ampc::Vector<4>::Constant(0.01);
+  x_nan(1) = nan;
+  auto y_outside = ampc::constant_reference<P>(ampc::Vector<2>(0.1, 0.1));
+  y_outside(7) = outside;
+  const ampc::Matrix<4, 4> A_changed = 1.001 * sys.A;  // an accepted model if it were used
+  // A NaN state beside a reference outside the domain: InvalidInput before the model is judged
+  // (no rejection counted).
+  const auto& r1 = mpc->step(A_changed, sys.B, x_nan, y_outside, u);
+  CHECK(r1.status == ampc::MpcStatus::InvalidInput);
+  CHECK(r1.u == u);
+  CHECK(mpc->rejected_models() == 0);
+  // The NaN alone: NonFiniteInput; the reference alone: InvalidInput.
+  const auto y_ref = ampc::constant_reference<P>(ampc::Vector<2>(0.1, 0.1));
+  CHECK(mpc->step(A_changed, sys.B, x_nan, y_ref, u).status == ampc::MpcStatus::NonFiniteInput);
+  const ampc::Vector<4> x = ampc::Vector<4>::Constant(0.01);
+  CHECK(mpc->step(A_changed, sys.B, x, y_outside, u).status == ampc::MpcStatus::InvalidInput);
+  CHECK(mpc->step(A_changed, sys.B, x, y_ref, u).status == ampc::MpcStatus::Success);
+}
+
 }  // namespace mpc_adaptive_mpc_test
