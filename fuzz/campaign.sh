@@ -119,7 +119,8 @@ for target in "${targets[@]}"; do
   if ((merge)); then
     before_list="$work/$target-before.txt"
     find "$seeds" -type f | sort >"$before_list"
-    "$fuzzer" -merge=1 -use_counters=0 "$seeds" "$corpus" >"$work/$target-merge.log" 2>&1
+    "$fuzzer" -merge=1 -use_counters=0 -artifact_prefix="$findings/" "$seeds" "$corpus" \
+      >"$work/$target-merge.log" 2>&1
     # Keep the smallest additions within the cap; the largest go first.
     mapfile -t new_files < <(find "$seeds" -type f | sort | comm -13 "$before_list" -)
     if ((${#new_files[@]} > 0)); then
