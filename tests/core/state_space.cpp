@@ -49,4 +49,3 @@ TEST_CASE("state-space models: aggregate initialization and defaults") {
 }
 
 }  // namespace core_state_space_test
-
