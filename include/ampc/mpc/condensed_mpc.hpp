@@ -176,11 +176,13 @@ class CondensedMpc {
     const ModelCheck check = validity_.check(A, B, nominal_A_, nominal_B_, radius_bound_);
     result_.model_check = check;
     if (check == ModelCheck::NonFinite) return fail(MpcStatus::InvalidModel, x, d, u_applied);
-    // The domain first, whatever else is NaN (a NaN argument then gives NonFiniteInput).
-    if (!in_numeric_domain(A, B, x, d, y_ref, u_applied)) {
+    // The domain first, whatever else is NaN (a NaN argument then gives NonFiniteInput); valid
+    // arguments, the hot path, are read once.
+    const EntryCheck arguments = check_entries(x, d, y_ref, u_applied);
+    if (!in_numeric_domain(A, B) ||
+        (arguments != EntryCheck::Valid && !in_numeric_domain(x, d, y_ref, u_applied))) {
       return fail(MpcStatus::InvalidInput, x, d, u_applied);
     }
-    const EntryCheck arguments = check_entries(x, d, y_ref, u_applied);
     if (check != ModelCheck::Accepted) {
       ++rejected_models_;
       return checked_step(arguments, x, d, y_ref, u_applied, /*refactorize=*/false);
