@@ -33,13 +33,14 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
   # The suites whose files share fixed-size instantiations (the same solver, MPC and plant
   # sizes, Eigen's kernels) compile as two unity batches each: a template is instantiated and
   # optimized once per batch instead of once per file (measured, clang -O2, the files' summed
-  # compile time against the batches': qp 3.2x less, mpc 1.5x, pendulum 2.4x; the core suite
-  # shares too little to gain; docs/architecture.md, "Build cost") and
+  # compile time against the batches': qp 3.2x less, mpc 1.5x, pendulum 2.4x; clang -O1:
+  # estimation 236 -> 187 CPU-s; the core suite shares too little to gain; docs/architecture.md,
+  # "Build cost") and
   # the two batches keep both cores busy. So that any files can share a translation unit, every
   # test file keeps its names in a namespace named after it (<module>_<file>_test); the
   # allocation counters (a replaced global operator new) and the mpc suite's shared models stay
   # out of the batches.
-  if(AMPC_TEST_UNITY_BUILD AND module MATCHES "^(qp|mpc|pendulum|scalar_kernels)$")
+  if(AMPC_TEST_UNITY_BUILD AND module MATCHES "^(qp|mpc|pendulum|scalar_kernels|estimation)$")
     list(LENGTH sources count)
     math(EXPR batch "(${count} + 1) / 2")
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})

@@ -7,8 +7,8 @@
 #include <ampc/qp/qp.hpp>
 #include <ampc/sim/sim.hpp>
 
-template struct ampc::StateSpace<4, 2, 2>;
-template struct ampc::DiscreteStateSpace<4, 2, 2>;
+template struct ampc::LtiModel<4, 2, 2, double, ampc::TimeDomain::Continuous>;  // StateSpace
+template struct ampc::LtiModel<4, 2, 2, double, ampc::TimeDomain::Discrete>;  // DiscreteStateSpace
 template class ampc::CycleMonitor<100>;
 
 // QP: the solver with and without general rows.
