@@ -44,7 +44,7 @@ struct LtiModel {
   using InputMatrix = Matrix<Nx, Nu, Scalar>;                          ///< B, Nx×Nu
   using OutputMatrix = Matrix<Ny, Nx, Scalar>;                         ///< C, Ny×Nx
   using FeedthroughMatrix = Matrix<Ny, Nu, Scalar>;                    ///< D, Ny×Nu
-  /// dt's type: Scalar for a discrete model, @ref NoSampleTime for a continuous one.
+  /// dt's type: Scalar for a discrete model, `NoSampleTime` (empty) for a continuous one.
   using SampleTime = std::conditional_t<is_discrete, Scalar, NoSampleTime>;
 
   StateMatrix A = holding_state_matrix();           ///< Nx×Nx system (transition) matrix
