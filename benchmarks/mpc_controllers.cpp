@@ -113,8 +113,9 @@ void BM_RebuildDense(benchmark::State& state) {
 
 /// The entry check of one step's arguments at the pendulum's sizes (x̂: 4, d̂: 2, Y_d: 140,
 /// u_{k−1}: 2): the finiteness check alone (what the step checked before the numeric domain)
-/// against `check_entries` (finiteness and domain in one pass), so that the domain's own cost
-/// is the difference; the ratio to a step is against BM_LinearMpc of the same run.
+/// against `check_entries` (finiteness and domain: one pass when all are valid), so that the
+/// domain's own cost is the difference; the ratio to a step is against BM_LinearMpc of the same
+/// run.
 template <bool WithDomain>
 void BM_ArgumentCheck(benchmark::State& state) {
   ampc::Vector<4> x = ampc::Vector<4>::Constant(0.3);

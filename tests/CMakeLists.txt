@@ -34,7 +34,7 @@ foreach(module IN LISTS AMPC_TEST_MODULES)
   # sizes, Eigen's kernels) compile as two unity batches each: a template is instantiated and
   # optimized once per batch instead of once per file (measured, clang -O2, the files' summed
   # compile time against the batches': qp 3.2x less, mpc 1.5x, pendulum 2.4x; clang -O1:
-  # estimation 236 -> 187 CPU-s; the core suite shares too little to gain; docs/architecture.md,
+  # estimation 233 -> 187 CPU-s; the core suite shares too little to gain; docs/architecture.md,
   # "Build cost") and
   # the two batches keep both cores busy. So that any files can share a translation unit, every
   # test file keeps its names in a namespace named after it (<module>_<file>_test); the

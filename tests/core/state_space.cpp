@@ -80,7 +80,8 @@ TEST_CASE("state-space models: what each time domain offers") {
   static_assert(Continuous::time_domain == ampc::TimeDomain::Continuous &&
                 !Continuous::is_discrete);
   static_assert(Discrete::time_domain == ampc::TimeDomain::Discrete && Discrete::is_discrete);
-  static_assert(sizeof(Continuous) <= sizeof(Discrete));
+  // 1×1 double matrices are not over-aligned, so a byte for dt would show as padding.
+  static_assert(sizeof(ampc::StateSpace<1, 1, 1>) == 4 * sizeof(double));
 
   Discrete model;
   CHECK(model.is_finite());

@@ -320,7 +320,7 @@ class CondensedMpc {
   }
 
   /// The step of a configured controller whose arguments' entries were checked (@p arguments:
-  /// `check_entries(x, d, y_ref, u_prev)`, one pass over them).
+  /// `check_entries(x, d, y_ref, u_prev)`: one pass over valid ones).
   [[nodiscard]] const Result& checked_step(EntryCheck arguments, const StateVector& x,
                                            const DisturbanceVector& d, const OutputSequence& y_ref,
                                            const InputVector& u_prev, bool refactorize) noexcept {
